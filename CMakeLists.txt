@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(headkit VERSION 0.1.0 LANGUAGES CXX C
+        DESCRIPTION "Kinematics, fixed-point head math and firmware for a two-camera robot head on a PUMA arm")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(HeadkitWarnings)
+
+# A cross build (the ARM preset) builds only the freestanding parts: shared/ now,
+# protocol/ and firmware/ as they arrive. The host library, CLI and tests need an OS.
+if(CMAKE_CROSSCOMPILING)
+  set(HEADKIT_HOST_BUILD OFF)
+else()
+  set(HEADKIT_HOST_BUILD ON)
+endif()
+
+option(HEADKIT_BUILD_TESTS "Build the GoogleTest suites" ${HEADKIT_HOST_BUILD})
+option(HEADKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HEADKIT_HOST_BUILD})
+
+add_subdirectory(shared)
+add_subdirectory(protocol)
+add_subdirectory(firmware)
+add_subdirectory(boards)
+
+if(HEADKIT_HOST_BUILD)
+  add_subdirectory(host)
+  add_subdirectory(tools)
+  include(HeadkitPackage)
+  if(HEADKIT_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+endif()

@@ -1,0 +1,20 @@
+# Installs headkitConfig.cmake (find_package(headkit) -> headkit::host) and headkit.pc.
+include(CMakePackageConfigHelpers)
+include(GNUInstallDirs)
+
+install(TARGETS headkit_host headkit_shared EXPORT headkitTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT headkitTargets NAMESPACE headkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/headkit)
+
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/headkitConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/headkitConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/headkit)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/headkitConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/headkitConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/headkitConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/headkit)
+
+configure_file(${CMAKE_CURRENT_LIST_DIR}/headkit.pc.in ${CMAKE_CURRENT_BINARY_DIR}/headkit.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/headkit.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,1 @@
+# firmware/: the portable control core (issue 5). Nothing is built here yet.

@@ -1,0 +1,23 @@
+# host/: the host library on Eigen. Linked into vision programs as headkit::host.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(headkit_host
+  src/aiming.cpp
+  src/camera.cpp
+  src/gaze_jacobian.cpp
+  src/head_geometry.cpp
+  src/puma.cpp
+  src/rigid.cpp
+  src/robot_state.cpp
+  src/stereo.cpp
+  src/val_location.cpp)
+add_library(headkit::host ALIAS headkit_host)
+set_target_properties(headkit_host PROPERTIES EXPORT_NAME host OUTPUT_NAME headkit POSITION_INDEPENDENT_CODE ON)
+target_include_directories(headkit_host PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(headkit_host PUBLIC Eigen3::Eigen headkit_shared)
+target_compile_features(headkit_host PUBLIC cxx_std_17)
+headkit_strict(headkit_host)
+
+install(DIRECTORY include/ DESTINATION include)

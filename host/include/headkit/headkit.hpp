@@ -1,0 +1,16 @@
+// Everything of the host library in one include.
+#pragma once
+
+#include "headkit/aiming.hpp"
+#include "headkit/angles.hpp"
+#include "headkit/camera.hpp"
+#include "headkit/error.hpp"
+#include "headkit/frames.hpp"
+#include "headkit/gaze_jacobian.hpp"
+#include "headkit/head_geometry.hpp"
+#include "headkit/pose.hpp"
+#include "headkit/puma.hpp"
+#include "headkit/rigid.hpp"
+#include "headkit/robot_state.hpp"
+#include "headkit/stereo.hpp"
+#include "headkit/val_location.hpp"

@@ -1,0 +1,97 @@
+// Stereo triangulation from the two eyes' pixels (report sections 11 and 12, plus an
+// optimal L2 method). A StereoRig holds everything fixed for one head configuration,
+// so each point costs only the per-point arithmetic.
+//
+//   pseudoinverse  section 11: the four linear equations in (x, y, z), least squares.
+//   midpoint       section 12 (Duda & Hart), with the right ray rotated into FLANGE so
+//                  the optic axes need not be parallel.
+//   optimal        the L2-optimal pixel correction of Lindstrom (2010, "niter2") onto
+//                  the epipolar constraint, then the exact intersection of the rays.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "headkit/camera.hpp"
+#include "headkit/head_geometry.hpp"
+
+namespace headkit {
+
+enum class StereoMethod : std::uint8_t { pseudoinverse, midpoint, optimal };
+const char* stereo_method_name(StereoMethod method);
+// "pinv" (or "pseudoinverse"), "midpoint", "optimal"; anything else throws InvalidArgument.
+StereoMethod parse_stereo_method(const std::string& name);
+
+enum class StereoStatus : std::uint8_t {
+  ok,
+  nearly_parallel,  // the rays meet at less than min_parallax_rad: depth is undetermined
+  behind_camera,    // the rays meet at or behind a lens plane
+  invalid_input,    // a pixel is not finite
+};
+const char* stereo_status_name(StereoStatus status);
+
+struct StereoOptions {
+  bool covariance = true;      // first-order covariance of the point (costs 8 extra solves)
+  double pixel_sigma_px = 1.0; // standard deviation of each pixel coordinate's noise
+  double min_parallax_rad = 1e-6;
+};
+
+// A triangulated point in frame F with how well it fits.
+template <class F>
+struct Triangulated {
+  Point<F> point;
+  double ray_gap_mm = 0;           // distance between the two back-projected rays
+  double reprojection_rms_px = 0;  // RMS over both eyes of |reprojected - measured|
+  Eigen::Matrix3d covariance_mm2 = Eigen::Matrix3d::Zero();
+  StereoStatus status = StereoStatus::ok;
+  bool ok() const { return status == StereoStatus::ok; }
+};
+using StereoPoint = Triangulated<Flange>;
+
+// The same result in another frame (covariance rotated with it).
+template <class F>
+Triangulated<F> expressed_in(const Pose<F, Flange>& flange_in_f, const StereoPoint& s) {
+  Triangulated<F> out;
+  out.point = flange_in_f * s.point;
+  out.ray_gap_mm = s.ray_gap_mm;
+  out.reprojection_rms_px = s.reprojection_rms_px;
+  out.covariance_mm2 = flange_in_f.rotation() * s.covariance_mm2 * flange_in_f.rotation().transpose();
+  out.status = s.status;
+  return out;
+}
+
+class StereoRig {
+ public:
+  StereoRig(const HeadGeometry& head, const HeadAngles& angles, const Intrinsics& left = {},
+            const Intrinsics& right = {});
+
+  StereoPoint triangulate(StereoMethod method, const Pixel& left, const Pixel& right,
+                          const StereoOptions& options = {}) const;
+
+  // Batch: pixels 2 x N each, points 3 x N out (FLANGE, mm), one status per point (may
+  // be null). No allocation. Returns how many points are not ok; their columns are NaN.
+  Eigen::Index triangulate_batch(StereoMethod method, const Eigen::Ref<const Eigen::Matrix2Xd>& left,
+                                 const Eigen::Ref<const Eigen::Matrix2Xd>& right, Eigen::Ref<Eigen::Matrix3Xd> points,
+                                 StereoStatus* status = nullptr, double min_parallax_rad = 1e-6) const;
+
+  const Pose<Flange, CamL>& left_pose() const { return left_pose_; }
+  const Pose<Flange, CamR>& right_pose() const { return right_pose_; }
+  const Intrinsics& left_camera() const { return left_camera_; }
+  const Intrinsics& right_camera() const { return right_camera_; }
+  // The fundamental matrix in pixels: [x_L 1] F [x_R 1]^T = 0 for a true match.
+  const Eigen::Matrix3d& fundamental() const { return fundamental_; }
+
+ private:
+  StereoStatus solve(StereoMethod method, const Pixel& left, const Pixel& right, double min_parallax_rad,
+                     Eigen::Vector3d& point) const;
+
+  Intrinsics left_camera_, right_camera_;
+  Pose<Flange, CamL> left_pose_;
+  Pose<Flange, CamR> right_pose_;
+  RigidTransform flange_to_left_, flange_to_right_;
+  Eigen::Matrix3d fundamental_;
+};
+
+std::ostream& operator<<(std::ostream& os, const StereoPoint& s);
+
+}  // namespace headkit

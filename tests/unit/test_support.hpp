@@ -1,0 +1,47 @@
+// Shared helpers for the host test suites: seeded random inputs and matchers.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "headkit/headkit.hpp"
+
+namespace headkit::test {
+
+// Every suite seeds from a fixed value so a failure replays; HEADKIT_TEST_SEED overrides.
+inline std::mt19937_64 make_rng(std::uint64_t salt) {
+  const char* env = std::getenv("HEADKIT_TEST_SEED");
+  const std::uint64_t seed = env ? std::strtoull(env, nullptr, 10) : 20261213ULL;
+  return std::mt19937_64(seed ^ (salt * 0x9E3779B97F4A7C15ULL));
+}
+
+inline double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+inline Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
+  Eigen::Quaterniond q(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+  q.normalize();
+  return q.toRotationMatrix();
+}
+
+inline RigidTransform random_transform(std::mt19937_64& rng, double extent_mm = 1000) {
+  return {random_rotation(rng),
+          Eigen::Vector3d(uniform(rng, -extent_mm, extent_mm), uniform(rng, -extent_mm, extent_mm),
+                          uniform(rng, -extent_mm, extent_mm))};
+}
+
+inline double max_abs_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
+
+// A FLANGE point the head can fixate: in front, 0.4 m to 5 m, within +-35 deg of the face.
+inline Point<Flange> random_fixatable_point(std::mt19937_64& rng, double min_mm = 400, double max_mm = 5000) {
+  const double range = uniform(rng, min_mm, max_mm);
+  const double yaw = deg_to_rad(uniform(rng, -35, 35)), pitch = deg_to_rad(uniform(rng, -35, 35));
+  return Point<Flange>(range * std::sin(yaw) * std::cos(pitch), -range * std::sin(pitch) + report::kNeckOffset_mm,
+                       range * std::cos(yaw) * std::cos(pitch));
+}
+
+}  // namespace headkit::test

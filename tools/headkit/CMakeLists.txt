@@ -1,0 +1,1 @@
+add_executable(headkit_cli main.cpp)
