@@ -27,6 +27,7 @@ add_subdirectory(firmware)
 add_subdirectory(boards)
 
 if(HEADKIT_HOST_BUILD)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   add_subdirectory(host)
   add_subdirectory(tools)
   include(HeadkitPackage)

@@ -1,5 +1,4 @@
 # host/: the host library on Eigen. Linked into vision programs as headkit::host.
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_library(headkit_host
   src/aiming.cpp

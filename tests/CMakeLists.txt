@@ -1,1 +1,10 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
 add_subdirectory(unit)
+add_subdirectory(cli)
+add_subdirectory(compile_fail)
+add_subdirectory(consumer)
+if(HEADKIT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,5 +1,3 @@
-find_package(GTest REQUIRED)
-include(GoogleTest)
 
 add_executable(headkit_host_tests
   test_aiming.cpp

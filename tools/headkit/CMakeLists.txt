@@ -1,1 +1,10 @@
-add_executable(headkit_cli main.cpp)
+# The `headkit` command line. CLI11 parses arguments (subcommands, typed positionals,
+# negative numbers, --help everywhere); nlohmann-json writes the --json contract.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp)
+set_target_properties(headkit_cli PROPERTIES OUTPUT_NAME headkit)
+target_link_libraries(headkit_cli PRIVATE headkit::host CLI11::CLI11 nlohmann_json::nlohmann_json)
+headkit_strict(headkit_cli)
+install(TARGETS headkit_cli RUNTIME DESTINATION bin)

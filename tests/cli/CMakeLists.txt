@@ -1,0 +1,7 @@
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(headkit_cli_tests test_cli.cpp)
+target_link_libraries(headkit_cli_tests PRIVATE headkit::host GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(headkit_cli_tests PRIVATE HEADKIT_CLI_PATH="$<TARGET_FILE:headkit_cli>")
+add_dependencies(headkit_cli_tests headkit_cli)
+headkit_strict(headkit_cli_tests)
+gtest_discover_tests(headkit_cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# usage: run_consumer_test.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR CXX
+set -euo pipefail
+build=$1 src=$2 work=$3 cxx=$4
+rm -rf "$work" && mkdir -p "$work"
+prefix="$work/prefix"
+cmake --install "$build" --prefix "$prefix" >"$work/install.log"
+test -x "$prefix/bin/headkit" || { echo "the CLI was not installed"; exit 1; }
+"$prefix/bin/headkit" --version
+
+# 1. CMake: find_package(headkit) and headkit::host.
+cmake -S "$src" -B "$work/cmake-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" >"$work/configure.log"
+cmake --build "$work/cmake-build" >"$work/build.log"
+"$work/cmake-build/consumer"
+
+# 2. pkg-config.
+PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --exists headkit
+# shellcheck disable=SC2046
+"$cxx" -std=c++17 "$src/main.cpp" -o "$work/consumer-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs headkit)
+"$work/consumer-pc"
+echo "consumer test passed"

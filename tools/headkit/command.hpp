@@ -1,0 +1,34 @@
+// What every subcommand shares: the parsed --json flag and a way to finish with a result.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <iostream>
+#include <string>
+
+#include "output.hpp"
+
+namespace headkit::cli {
+
+struct Context {
+  bool json = false;
+  // Prints the JSON document with --json, else the text.
+  void emit(const Json& document, const std::string& text) const {
+    if (json) {
+      std::cout << document.dump() << "\n";
+    } else {
+      std::cout << text;
+    }
+  }
+};
+
+// Each group of subcommands registers itself on the app.
+void add_kinematics_commands(CLI::App& app, Context& ctx);
+void add_vision_commands(CLI::App& app, Context& ctx);
+void add_demo_command(CLI::App& app, Context& ctx);
+
+// Tolerances for matrices typed or pasted on the command line (printed to 6 decimals).
+inline constexpr double kTypedRotationTolerance = 1e-5;
+inline constexpr double kTypedPositionTolerance_mm = 1e-4;
+
+}  // namespace headkit::cli
