@@ -9,6 +9,7 @@ add_library(headkit_host
   src/rigid.cpp
   src/robot_state.cpp
   src/stereo.cpp
+  src/stereo_kernels.cpp
   src/val_location.cpp)
 add_library(headkit::host ALIAS headkit_host)
 set_target_properties(headkit_host PROPERTIES EXPORT_NAME host OUTPUT_NAME headkit POSITION_INDEPENDENT_CODE ON)
@@ -20,3 +21,7 @@ target_compile_features(headkit_host PUBLIC cxx_std_17)
 headkit_strict(headkit_host)
 
 install(DIRECTORY include/ DESTINATION include)
+
+# The stereo kernels vectorize across points through `omp simd` (no OpenMP runtime);
+# sqrt without errno lets the Lindstrom correction vectorize too.
+set_source_files_properties(src/stereo_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")

@@ -56,6 +56,34 @@ double Intrinsics::angle_of_y_offset(double y_offset_px) const {
 double Intrinsics::model_pixels_per_deg_x() const { return focal_px * deg_to_rad(1.0); }
 double Intrinsics::model_pixels_per_deg_y() const { return focal_px * aspect * deg_to_rad(1.0); }
 
+namespace {
+
+// On x86-64 also built for AVX2 + FMA and chosen at load time (see stereo_kernels.cpp).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#define HEADKIT_CPU_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define HEADKIT_CPU_CLONES
+#endif
+
+// Returns the index of the first point at or behind the lens plane, or -1. Branch-free in
+// the loop so it vectorizes; every pixel is written.
+HEADKIT_CPU_CLONES Eigen::Index project_points(const double* __restrict m, const double* __restrict points,
+                                               double* __restrict pixels, Eigen::Index n) {
+  Eigen::Index first_bad = n;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double px = points[3 * i], py = points[3 * i + 1], pz = points[3 * i + 2];
+    const double z = m[8] * px + m[9] * py + m[10] * pz + m[11];
+    const double inv_z = 1.0 / z;
+    pixels[2 * i] = (m[0] * px + m[1] * py + m[2] * pz + m[3]) * inv_z + m[12];
+    pixels[2 * i + 1] = (m[4] * px + m[5] * py + m[6] * pz + m[7]) * inv_z + m[13];
+    const Eigen::Index bad = z > 0.0 ? n : i;
+    first_bad = bad < first_bad ? bad : first_bad;
+  }
+  return first_bad == n ? -1 : first_bad;
+}
+
+}  // namespace
+
 void project_batch(const Intrinsics& camera, const RigidTransform& world_to_camera,
                    const Eigen::Ref<const Eigen::Matrix3Xd>& points_mm, Eigen::Ref<Eigen::Matrix2Xd> pixels) {
   if (pixels.cols() != points_mm.cols()) {
@@ -67,20 +95,24 @@ void project_batch(const Intrinsics& camera, const RigidTransform& world_to_came
   const Eigen::Matrix3d& r = world_to_camera.rotation();
   const Eigen::Vector3d& t = world_to_camera.translation();
   const double fx = camera.focal_px, fy = camera.focal_px * camera.aspect;
-  const Eigen::RowVector3d row_x = fx * r.row(0), row_y = fy * r.row(1), row_z = r.row(2);
-  const double tx = fx * t.x(), ty = fy * t.y(), tz = t.z();
-  const double cx = camera.centre_x_px, cy = camera.centre_y_px;
-  const Eigen::Index n = points_mm.cols();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double px = points_mm(0, i), py = points_mm(1, i), pz = points_mm(2, i);
-    const double z = row_z(0) * px + row_z(1) * py + row_z(2) * pz + tz;
-    if (!(z > 0.0)) {
-      throw BehindCamera("project_batch: point " + std::to_string(i) +
-                         " is at or behind the lens plane (or not finite): it has no pixel");
+  const double m[14] = {fx * r(0, 0), fx * r(0, 1), fx * r(0, 2), fx * t.x(),
+                        fy * r(1, 0), fy * r(1, 1), fy * r(1, 2), fy * t.y(),
+                        r(2, 0),      r(2, 1),      r(2, 2),      t.z(),
+                        camera.centre_x_px, camera.centre_y_px};
+  Eigen::Index bad = -1;
+  if (points_mm.outerStride() == 3 && pixels.outerStride() == 2) {
+    bad = project_points(m, points_mm.data(), pixels.data(), points_mm.cols());
+  } else {
+    for (Eigen::Index i = 0; i < points_mm.cols() && bad < 0; ++i) {
+      const Eigen::Vector3d p = points_mm.col(i);
+      double xy[2];
+      bad = project_points(m, p.data(), xy, 1) < 0 ? -1 : i;
+      pixels.col(i) = Eigen::Vector2d(xy[0], xy[1]);
     }
-    const double inv_z = 1.0 / z;
-    pixels(0, i) = (row_x(0) * px + row_x(1) * py + row_x(2) * pz + tx) * inv_z + cx;
-    pixels(1, i) = (row_y(0) * px + row_y(1) * py + row_y(2) * pz + ty) * inv_z + cy;
+  }
+  if (bad >= 0) {
+    throw BehindCamera("project_batch: point " + std::to_string(bad) +
+                       " is at or behind the lens plane (or not finite): it has no pixel");
   }
 }
 

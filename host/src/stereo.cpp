@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "headkit/error.hpp"
+#include "stereo_kernels.hpp"
 
 namespace headkit {
 namespace {
@@ -21,52 +22,6 @@ Eigen::Matrix3d inverse_intrinsic_matrix(const Intrinsics& c) {
   Eigen::Matrix3d k_inv;
   k_inv << 1.0 / c.focal_px, 0, -c.centre_x_px / c.focal_px, 0, 1.0 / fy, -c.centre_y_px / fy, 0, 0, 1;
   return k_inv;
-}
-
-// Closest point between the rays c_l + a_l u_l and c_r + a_r u_r: the midpoint of the
-// common perpendicular (report section 12). Needs u_l x u_r != 0 (checked by the caller).
-Eigen::Vector3d ray_midpoint(const Eigen::Vector3d& c_l, const Eigen::Vector3d& u_l, const Eigen::Vector3d& c_r,
-                             const Eigen::Vector3d& u_r) {
-  const Eigen::Vector3d delta = c_r - c_l;
-  const double b = u_l.dot(u_r), d_l = u_l.dot(delta), d_r = u_r.dot(delta);
-  const double inv_den = 1.0 / (1.0 - b * b);
-  const double a_l = (d_l - b * d_r) * inv_den;
-  const double a_r = (b * d_l - d_r) * inv_den;
-  return 0.5 * ((c_l + a_l * u_l) + (c_r + a_r * u_r));
-}
-
-// Section 11's two rows for one eye: (x~ T2 - f T0) . p = f T03 - x~ T23 and the same with
-// f s, T1 and y~, where T maps FLANGE to the camera.
-void pseudoinverse_rows(const Intrinsics& cam, const RigidTransform& flange_to_cam, const Pixel& pixel,
-                        Eigen::Matrix<double, 4, 3>& a, Eigen::Vector4d& b, int row) {
-  const Eigen::Matrix3d& r = flange_to_cam.rotation();
-  const Eigen::Vector3d& t = flange_to_cam.translation();
-  const Eigen::Vector2d c = cam.centred(pixel);
-  const double fx = cam.focal_px, fy = cam.focal_px * cam.aspect;
-  a.row(row) = c.x() * r.row(2) - fx * r.row(0);
-  b(row) = fx * t.x() - c.x() * t.z();
-  a.row(row + 1) = c.y() * r.row(2) - fy * r.row(1);
-  b(row + 1) = fy * t.y() - c.y() * t.z();
-}
-
-// Lindstrom's niter2: the smallest (in the L2 sense) pixel corrections that put the two
-// pixels exactly on one epipolar pair, x^T F x' = 0, in two iterations.
-void lindstrom_correct(const Eigen::Matrix3d& f, Pixel& left, Pixel& right) {
-  const Eigen::Vector3d x(left.x(), left.y(), 1.0), xp(right.x(), right.y(), 1.0);
-  const Eigen::Matrix2d e = f.topLeftCorner<2, 2>();
-  Eigen::Vector2d n = (f * xp).head<2>();
-  Eigen::Vector2d np = (f.transpose() * x).head<2>();
-  const double a = n.dot(e * np);
-  const double b = 0.5 * (n.squaredNorm() + np.squaredNorm());
-  const double c = x.dot(f * xp);
-  const double d = std::sqrt(b * b - a * c);
-  double lambda = c / (b + d);
-  Eigen::Vector2d dx = lambda * n, dxp = lambda * np;
-  n -= e * dxp;
-  np -= e.transpose() * dx;
-  lambda *= 2.0 * d / (n.squaredNorm() + np.squaredNorm());
-  left -= lambda * n;
-  right -= lambda * np;
 }
 
 }  // namespace
@@ -113,39 +68,64 @@ StereoRig::StereoRig(const HeadGeometry& head, const HeadAngles& angles, const I
   const Eigen::Matrix3d essential = skew(right_in_left.translation()) * right_in_left.rotation();
   const Eigen::Matrix3d f = inverse_intrinsic_matrix(left).transpose() * essential * inverse_intrinsic_matrix(right);
   fundamental_ = f / f.norm();  // scale is free; unit norm keeps niter2's arithmetic tame
+  fill_kernel();
 }
 
-StereoStatus StereoRig::solve(StereoMethod method, const Pixel& left_px, const Pixel& right_px,
-                              double min_parallax_rad, Eigen::Vector3d& point) const {
-  if (!left_px.allFinite() || !right_px.allFinite()) return StereoStatus::invalid_input;
-  Pixel left = left_px, right = right_px;
-  if (method == StereoMethod::optimal) lindstrom_correct(fundamental_, left, right);
-
-  const Eigen::Vector3d u_l = (left_pose_.rotation() * left_camera_.ray_through(left)).normalized();
-  const Eigen::Vector3d u_r = (right_pose_.rotation() * right_camera_.ray_through(right)).normalized();
-  if (u_l.cross(u_r).norm() < min_parallax_rad) return StereoStatus::nearly_parallel;
-
-  if (method == StereoMethod::pseudoinverse) {
-    Eigen::Matrix<double, 4, 3> a;
-    Eigen::Vector4d b;
-    pseudoinverse_rows(left_camera_, flange_to_left_, left, a, b, 0);
-    pseudoinverse_rows(right_camera_, flange_to_right_, right, a, b, 2);
-    const Eigen::Matrix3d normal = a.transpose() * a;
-    point = normal.inverse() * (a.transpose() * b);
-  } else {
-    point = ray_midpoint(left_pose_.translation(), u_l, right_pose_.translation(), u_r);
+void StereoRig::set_min_parallax(double min_parallax_rad) {
+  if (!(min_parallax_rad >= 0 && min_parallax_rad < 1)) {
+    throw InvalidArgument("the minimum parallax must be in [0, 1) rad");
   }
-  if (!((flange_to_left_.apply(point)).z() > 0.0) || !((flange_to_right_.apply(point)).z() > 0.0)) {
-    return StereoStatus::behind_camera;
+  min_parallax_rad_ = min_parallax_rad;
+  kernel_.min_parallax_sq = min_parallax_rad * min_parallax_rad;
+}
+
+void StereoRig::fill_kernel() {
+  auto fill_eye = [](detail::StereoKernelEye& eye, const Intrinsics& camera, const RigidTransform& cam_in_flange) {
+    const Eigen::Matrix3d ray = cam_in_flange.rotation() * inverse_intrinsic_matrix(camera);
+    Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
+    k(0, 0) = camera.focal_px;
+    k(1, 1) = camera.focal_px * camera.aspect;
+    k(0, 2) = camera.centre_x_px;
+    k(1, 2) = camera.centre_y_px;
+    const RigidTransform flange_to_cam = cam_in_flange.inverse();
+    Eigen::Matrix<double, 3, 4> projection;
+    projection << k * flange_to_cam.rotation(), k * flange_to_cam.translation();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) eye.ray[3 * r + c] = ray(r, c);
+      for (int c = 0; c < 4; ++c) eye.projection[4 * r + c] = projection(r, c);
+      eye.centre[r] = cam_in_flange.translation()(r);
+    }
+  };
+  fill_eye(kernel_.left, left_camera_, left_pose_.transform());
+  fill_eye(kernel_.right, right_camera_, right_pose_.transform());
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) kernel_.fundamental[3 * r + c] = fundamental_(r, c);
   }
-  return StereoStatus::ok;
+  set_min_parallax(min_parallax_rad_);
+}
+
+StereoStatus StereoRig::solve(StereoMethod method, const Pixel& left, const Pixel& right, Eigen::Vector3d& point) const {
+  // The same kernel as the batch, for one point.
+  const double left_xy[2] = {left.x(), left.y()}, right_xy[2] = {right.x(), right.y()};
+  double xyz[3];
+  StereoStatus status;
+  detail::stereo_one(kernel_, method, left_xy, right_xy, xyz, &status);
+  point = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  return status;
 }
 
 StereoPoint StereoRig::triangulate(StereoMethod method, const Pixel& left, const Pixel& right,
                                    const StereoOptions& options) const {
   StereoPoint out;
   Eigen::Vector3d p;
-  out.status = solve(method, left, right, options.min_parallax_rad, p);
+  const StereoRig* rig = this;
+  StereoRig adjusted;  // only when the caller asks for another parallax threshold
+  if (options.min_parallax_rad != min_parallax_rad_) {
+    adjusted = *this;
+    adjusted.set_min_parallax(options.min_parallax_rad);
+    rig = &adjusted;
+  }
+  out.status = rig->solve(method, left, right, p);
   if (!out.ok()) {
     out.point = Point<Flange>(Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
     out.ray_gap_mm = out.reprojection_rms_px = std::numeric_limits<double>::quiet_NaN();
@@ -178,8 +158,8 @@ StereoPoint StereoRig::triangulate(StereoMethod method, const Pixel& left, const
         rm(k - 2) -= kStep_px;
       }
       Eigen::Vector3d plus, minus;
-      all_ok &= solve(method, lp, rp, options.min_parallax_rad, plus) == StereoStatus::ok;
-      all_ok &= solve(method, lm, rm, options.min_parallax_rad, minus) == StereoStatus::ok;
+      all_ok &= rig->solve(method, lp, rp, plus) == StereoStatus::ok;
+      all_ok &= rig->solve(method, lm, rm, minus) == StereoStatus::ok;
       jacobian.col(k) = (plus - minus) / (2.0 * kStep_px);
     }
     out.covariance_mm2 = all_ok ? Eigen::Matrix3d(options.pixel_sigma_px * options.pixel_sigma_px * jacobian *
@@ -191,23 +171,41 @@ StereoPoint StereoRig::triangulate(StereoMethod method, const Pixel& left, const
 
 Eigen::Index StereoRig::triangulate_batch(StereoMethod method, const Eigen::Ref<const Eigen::Matrix2Xd>& left,
                                           const Eigen::Ref<const Eigen::Matrix2Xd>& right,
-                                          Eigen::Ref<Eigen::Matrix3Xd> points, StereoStatus* status,
-                                          double min_parallax_rad) const {
+                                          Eigen::Ref<Eigen::Matrix3Xd> points, StereoStatus* status) const {
   if (left.cols() != right.cols() || points.cols() != left.cols()) {
     throw InvalidArgument("triangulate_batch: " + std::to_string(left.cols()) + " left pixels, " +
                           std::to_string(right.cols()) + " right pixels and room for " +
                           std::to_string(points.cols()) + " points must all be equal");
   }
+  constexpr int b = detail::kStereoBlock;
+  const Eigen::Index n = left.cols();
+  // Dense 2 x N and 3 x N storage (the usual case) goes straight through the kernel;
+  // strided views and the tail go through a small local block.
+  const bool dense = left.outerStride() == 2 && right.outerStride() == 2 && points.outerStride() == 3;
   Eigen::Index failures = 0;
-  for (Eigen::Index i = 0; i < left.cols(); ++i) {
-    Eigen::Vector3d p;
-    const StereoStatus s = solve(method, left.col(i), right.col(i), min_parallax_rad, p);
-    if (s != StereoStatus::ok) {
-      p.setConstant(std::numeric_limits<double>::quiet_NaN());
-      ++failures;
+  double left_xy[2 * b], right_xy[2 * b], xyz[3 * b];
+  StereoStatus block_status[b];
+  for (Eigen::Index start = 0; start < n; start += b) {
+    const int count = static_cast<int>(std::min<Eigen::Index>(b, n - start));
+    StereoStatus* status_out = status != nullptr && count == b ? status + start : block_status;
+    if (dense && count == b) {
+      detail::stereo_block(kernel_, method, left.data() + 2 * start, right.data() + 2 * start,
+                           points.data() + 3 * start, status_out);
+    } else {
+      for (int i = 0; i < b; ++i) {
+        const Eigen::Index col = start + std::min(i, count - 1);  // pad the tail with its last point
+        left_xy[2 * i] = left(0, col);
+        left_xy[2 * i + 1] = left(1, col);
+        right_xy[2 * i] = right(0, col);
+        right_xy[2 * i + 1] = right(1, col);
+      }
+      detail::stereo_block(kernel_, method, left_xy, right_xy, xyz, status_out);
+      for (int i = 0; i < count; ++i) points.col(start + i) = Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     }
-    points.col(i) = p;
-    if (status != nullptr) status[i] = s;
+    for (int i = 0; i < count; ++i) failures += status_out[i] != StereoStatus::ok;
+    if (status != nullptr && status_out == block_status) {
+      for (int i = 0; i < count; ++i) status[start + i] = block_status[i];
+    }
   }
   return failures;
 }

@@ -76,7 +76,7 @@ Ray<F> back_project(const Intrinsics& camera, const Pose<F, Cam>& camera_in_f, c
 
 // Batch projection: points (3 x N, mm, in the frame world_to_camera maps from) to pixels
 // (2 x N). No allocation. Throws BehindCamera naming the first point index at or
-// behind the lens plane (pixels before it are written).
+// behind the lens plane or not finite (the other points' pixels are still written).
 void project_batch(const Intrinsics& camera, const RigidTransform& world_to_camera,
                    const Eigen::Ref<const Eigen::Matrix3Xd>& points_mm, Eigen::Ref<Eigen::Matrix2Xd> pixels);
 

@@ -15,6 +15,19 @@
 #include "headkit/camera.hpp"
 #include "headkit/head_geometry.hpp"
 
+namespace headkit::detail {
+struct StereoKernelEye {
+  double ray[9];          // FLANGE ray direction d = ray * (x_hat, y_hat, 1), row-major; camera z of d is 1
+  double centre[3];       // lens centre in FLANGE
+  double projection[12];  // K [R | t]: FLANGE -> homogeneous pixels, row-major 3 x 4
+};
+struct StereoKernel {
+  StereoKernelEye left, right;
+  double fundamental[9];   // row-major, unit Frobenius norm
+  double min_parallax_sq;  // sin^2 of the smallest angle between rays accepted
+};
+}  // namespace headkit::detail
+
 namespace headkit {
 
 enum class StereoMethod : std::uint8_t { pseudoinverse, midpoint, optimal };
@@ -69,10 +82,16 @@ class StereoRig {
                           const StereoOptions& options = {}) const;
 
   // Batch: pixels 2 x N each, points 3 x N out (FLANGE, mm), one status per point (may
-  // be null). No allocation. Returns how many points are not ok; their columns are NaN.
+  // be null). No allocation; points go through in blocks the compiler can vectorize.
+  // Returns how many points are not ok; their columns are NaN.
   Eigen::Index triangulate_batch(StereoMethod method, const Eigen::Ref<const Eigen::Matrix2Xd>& left,
                                  const Eigen::Ref<const Eigen::Matrix2Xd>& right, Eigen::Ref<Eigen::Matrix3Xd> points,
-                                 StereoStatus* status = nullptr, double min_parallax_rad = 1e-6) const;
+                                 StereoStatus* status = nullptr) const;
+
+  // The smallest angle between the two rays (rad) below which a point is reported as
+  // nearly_parallel rather than placed; default 1e-6 (a point ~165 km away).
+  void set_min_parallax(double min_parallax_rad);
+  double min_parallax() const { return min_parallax_rad_; }
 
   const Pose<Flange, CamL>& left_pose() const { return left_pose_; }
   const Pose<Flange, CamR>& right_pose() const { return right_pose_; }
@@ -82,14 +101,17 @@ class StereoRig {
   const Eigen::Matrix3d& fundamental() const { return fundamental_; }
 
  private:
-  StereoStatus solve(StereoMethod method, const Pixel& left, const Pixel& right, double min_parallax_rad,
-                     Eigen::Vector3d& point) const;
+  StereoRig() = default;
+  StereoStatus solve(StereoMethod method, const Pixel& left, const Pixel& right, Eigen::Vector3d& point) const;
+  void fill_kernel();
 
   Intrinsics left_camera_, right_camera_;
   Pose<Flange, CamL> left_pose_;
   Pose<Flange, CamR> right_pose_;
   RigidTransform flange_to_left_, flange_to_right_;
   Eigen::Matrix3d fundamental_;
+  double min_parallax_rad_ = 1e-6;
+  detail::StereoKernel kernel_{};
 };
 
 std::ostream& operator<<(std::ostream& os, const StereoPoint& s);
