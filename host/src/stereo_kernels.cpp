@@ -141,7 +141,7 @@ template <int N>
   }
 
   // One loop per method, each vectorized across the block's points.
-  alignas(32) Solved<N> s{};
+  alignas(32) Solved<N> s;
   switch (method) {
     case StereoMethod::optimal:
       // Two passes measured faster than one fused loop (which runs out of registers).
@@ -166,6 +166,9 @@ template <int N>
         pseudoinverse(k, p.xl[i], p.yl[i], p.xr[i], p.yr[i], s.x[i], s.y[i], s.z[i], s.front_ok[i]);
       }
       break;
+    default:  // not a method: every point fails (StereoRig never passes one)
+      for (int i = 0; i < N; ++i) s.x[i] = s.y[i] = s.z[i] = s.parallax_ok[i] = s.front_ok[i] = 0.0;
+      break;
   }
 
   // Status (parallel 1, behind 2, ok 0) as arithmetic on the 0/1 flags, so this loop
@@ -177,10 +180,16 @@ template <int N>
   for (int i = 0; i < N; ++i) {
     const double par = s.parallax_ok[i], front = s.front_ok[i];
     code[i] = (1.0 - par) + par * 2.0 * (1.0 - front);
-    const double keep = par * front;
-    points_xyz[3 * i + 0] = keep != 0.0 ? s.x[i] : nan;
-    points_xyz[3 * i + 1] = keep != 0.0 ? s.y[i] : nan;
-    points_xyz[3 * i + 2] = keep != 0.0 ? s.z[i] : nan;
+    const bool keep = par * front != 0.0;
+    s.x[i] = keep ? s.x[i] : nan;
+    s.y[i] = keep ? s.y[i] : nan;
+    s.z[i] = keep ? s.z[i] : nan;
+  }
+  // Plain interleaving stores: no read-modify-write of the output.
+  for (int i = 0; i < N; ++i) {
+    points_xyz[3 * i + 0] = s.x[i];
+    points_xyz[3 * i + 1] = s.y[i];
+    points_xyz[3 * i + 2] = s.z[i];
   }
   for (int i = 0; i < N; ++i) {
     StereoStatus st = static_cast<StereoStatus>(static_cast<int>(code[i]));

@@ -214,6 +214,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (!aggregate && medians_.count(name)) continue;
       if (aggregate) medians_.insert(name);
       ns_per_point_[name] = 1e9 / items->second.value;
+      for (const char* key : {"exact_max_err_mm", "noisy_rms_err_mm"}) {
+        const auto c = run.counters.find(key);
+        if (c != run.counters.end()) accuracy_[name][key] = c->second.value;
+      }
     }
   }
   void print_ratios() const {
@@ -235,11 +239,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::printf("  stereo pinv         %8.1f\n", cv_stereo / ns("BM_Stereo_Pinv_Headkit"));
     std::printf("  stereo midpoint     %8.1f\n", cv_stereo / ns("BM_Stereo_Midpoint_Headkit"));
     std::printf("  stereo optimal      %8.1f\n", cv_stereo / ns("BM_Stereo_Optimal_Headkit"));
+    std::printf("\nstereo accuracy over the same %d points (mm): noise-free worst, and RMS under 1 px noise\n", kPoints);
+    for (const auto& [name, values] : accuracy_) {
+      std::printf("  %-32s %12.3g %12.4f\n", name.c_str(), values.at("exact_max_err_mm"), values.at("noisy_rms_err_mm"));
+    }
   }
 
  private:
   std::map<std::string, double> ns_per_point_;
   std::set<std::string> medians_;
+  std::map<std::string, std::map<std::string, double>> accuracy_;
 };
 
 }  // namespace

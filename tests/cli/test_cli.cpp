@@ -2,6 +2,8 @@
 // one-line errors with a non-zero exit for bad input.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -26,11 +28,17 @@ std::string slurp(const std::string& path) {
 }
 
 CliRun run(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "/headkit_cli_out", err = dir + "/headkit_cli_err";
+  // ctest runs these tests as parallel processes: each needs its own capture files.
+  static int calls = 0;
+  const std::string stem = ::testing::TempDir() + "/headkit_cli_" + std::to_string(getpid()) + "_" +
+                           std::to_string(++calls);
+  const std::string out = stem + ".out", err = stem + ".err";
   const std::string cmd = std::string(HEADKIT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
-  return {WEXITSTATUS(status), slurp(out), slurp(err)};
+  CliRun result{WEXITSTATUS(status), slurp(out), slurp(err)};
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return result;
 }
 
 void expect_one_line_error(const CliRun& r, const std::string& fragment) {

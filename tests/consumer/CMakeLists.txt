@@ -1,6 +1,8 @@
 # Installs the package into a scratch prefix and builds a tiny out-of-tree vision program
-# against it twice: with find_package(headkit) and with pkg-config.
+# against it twice: with find_package(headkit) and with pkg-config. The consumer gets the
+# build's own compiler flags, so a sanitizer build links its sanitized library.
 add_test(NAME package.out_of_tree_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.sh ${CMAKE_BINARY_DIR}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/project ${CMAKE_CURRENT_BINARY_DIR}/work ${CMAKE_CXX_COMPILER})
+                 ${CMAKE_CURRENT_SOURCE_DIR}/project ${CMAKE_CURRENT_BINARY_DIR}/work ${CMAKE_CXX_COMPILER}
+                 "${CMAKE_CXX_FLAGS}")
 set_tests_properties(package.out_of_tree_consumer PROPERTIES RESOURCE_LOCK build_tree TIMEOUT 300)

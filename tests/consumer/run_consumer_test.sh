@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# usage: run_consumer_test.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR CXX
+# usage: run_consumer_test.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR CXX [CXXFLAGS]
 set -euo pipefail
-build=$1 src=$2 work=$3 cxx=$4
+build=$1 src=$2 work=$3 cxx=$4 flags=${5:-}
 rm -rf "$work" && mkdir -p "$work"
 prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" >"$work/install.log"
@@ -9,13 +9,15 @@ test -x "$prefix/bin/headkit" || { echo "the CLI was not installed"; exit 1; }
 "$prefix/bin/headkit" --version
 
 # 1. CMake: find_package(headkit) and headkit::host.
-cmake -S "$src" -B "$work/cmake-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" >"$work/configure.log"
+cmake -S "$src" -B "$work/cmake-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >"$work/configure.log"
 cmake --build "$work/cmake-build" >"$work/build.log"
 "$work/cmake-build/consumer"
 
 # 2. pkg-config.
 PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --exists headkit
 # shellcheck disable=SC2046
-"$cxx" -std=c++17 "$src/main.cpp" -o "$work/consumer-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs headkit)
+# shellcheck disable=SC2086
+"$cxx" -std=c++17 $flags "$src/main.cpp" -o "$work/consumer-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs headkit)
 "$work/consumer-pc"
 echo "consumer test passed"

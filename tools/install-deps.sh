@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs from Debian's archive whatever headkit needs and the machine lacks. Run as root
+# (or with sudo available). Quiet and quick when everything is already there.
+#   tools/install-deps.sh            build, test and cross-build dependencies
+#   tools/install-deps.sh --bench    also OpenCV's calib3d, the benchmarks' yardstick
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config               # build
+  libeigen3-dev                           # host math
+  libcli11-dev nlohmann-json3-dev         # the CLI's argument parsing and JSON
+  libgtest-dev libbenchmark-dev           # tests and benchmarks
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M builds
+)
+if [[ "${1:-}" == "--bench" ]]; then packages+=(libopencv-calib3d-dev); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then exit 0; fi
+
+echo "installing from Debian: ${missing[*]}"
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
