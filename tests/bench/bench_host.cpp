@@ -231,7 +231,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const auto& [key, value] : ns_per_point_) std::printf("  %-45s %10.2f\n", key.c_str(), value);
     const double cv_project = ns("BM_Project_OpenCV"), cv_stereo = ns("BM_Stereo_DLT_OpenCV");
     if (cv_project == 0 || cv_stereo == 0) {
-      std::printf("\nOpenCV not built in (install libopencv-calib3d-dev): no ratios.\n");
+#ifdef HEADKIT_HAVE_OPENCV
+      std::printf("\nthe OpenCV benchmarks were filtered out: no ratios.\n");
+#else
+      std::printf("\nOpenCV not built in (install libopencv-calib3d-dev and reconfigure): no ratios.\n");
+#endif
       return;
     }
     std::printf("\nspeed-up over OpenCV (x, higher is better; targets: projection >= 10, stereo >= 100):\n");

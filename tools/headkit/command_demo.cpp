@@ -1,6 +1,6 @@
 // demo: the main job for now. From the INIT location, fixate LAB points, project them
 // into both eyes, triangulate them back with each method, and print a table.
-#include <iomanip>
+#include <cstdio>
 #include <sstream>
 
 #include "command.hpp"
@@ -22,13 +22,15 @@ void add_demo_command(CLI::App& app, Context& ctx) {
     const Intrinsics camera;
     Json rows = Json::array();
     std::ostringstream text;
-    text << "headkit kinematics demo: robot at INIT " << robot.location() << "\n\n"
-         << "   LAB target (mm)              head alt/azL/azR (deg)      left px          right px        method     "
-            "error (mm)  depth sd@1px (mm)\n";
+    text << "headkit kinematics demo: simulated PUMA at INIT (" << robot.location() << ")\n"
+         << "Each LAB point is fixated by both eyes, projected into each image and triangulated back.\n\n";
+    char line[200];
+    std::snprintf(line, sizeof line, "%-20s %-28s %-20s %-20s %-9s %11s %13s\n", "LAB target (mm)",
+                  "alt / az_L / az_R (deg)", "left pixel", "right pixel", "stereo", "error (mm)", "depth sd (mm)");
+    text << line;
     for (const Eigen::Vector3d& lab : kDemoTargets_mm) {
       const Point<Lab> target(lab);
-      const Point<Flange> in_flange = robot.lab_in_flange() * target;
-      robot.move_head(fixate(robot.head().geometry(), in_flange));
+      robot.move_head(fixate(robot.head().geometry(), robot.lab_in_flange() * target));
       const HeadAngles& a = robot.head().angles();
       const Pixel left = project(camera, robot.camera_in_lab<Eye::left>(), target);
       const Pixel right = project(camera, robot.camera_in_lab<Eye::right>(), target);
@@ -38,24 +40,22 @@ void add_demo_command(CLI::App& app, Context& ctx) {
       for (StereoMethod m : {StereoMethod::pseudoinverse, StereoMethod::midpoint, StereoMethod::optimal}) {
         const Triangulated<Lab> s = expressed_in(robot.flange_in_lab(), rig.triangulate(m, left, right));
         const double error_mm = (s.point - target).norm();
-        // Depth is along the gaze; at INIT that is LAB Y.
+        // At INIT the gaze is along LAB Y, so that is the depth direction.
         const double depth_sd_mm = std::sqrt(s.covariance_mm2(1, 1));
         methods[stereo_method_name(m)] = {{"point", vector_json(Eigen::VectorXd(s.point.vector()))},
                                          {"error_mm", error_mm},
                                          {"depth_sd_mm", depth_sd_mm}};
+        char target_text[40] = "", angles_text[40] = "", left_text[40] = "", right_text[40] = "";
         if (first) {
-          text << "  (" << fixed(lab.x(), 0) << ", " << fixed(lab.y(), 0) << ", " << fixed(lab.z(), 0) << ")"
-               << std::string(10, ' ') << fixed(rad_to_deg(a.alt_rad), 3) << " / " << fixed(rad_to_deg(a.az_left_rad), 3)
-               << " / " << fixed(rad_to_deg(a.az_right_rad), 3) << "   (" << fixed(left.x(), 3) << ", "
-               << fixed(left.y(), 3) << ")  (" << fixed(right.x(), 3) << ", " << fixed(right.y(), 3) << ")";
-        } else {
-          text << std::string(100, ' ');
+          std::snprintf(target_text, sizeof target_text, "(%.0f, %.0f, %.0f)", lab.x(), lab.y(), lab.z());
+          std::snprintf(angles_text, sizeof angles_text, "%.3f / %.3f / %.3f", rad_to_deg(a.alt_rad),
+                        rad_to_deg(a.az_left_rad), rad_to_deg(a.az_right_rad));
+          std::snprintf(left_text, sizeof left_text, "(%.3f, %.3f)", left.x(), left.y());
+          std::snprintf(right_text, sizeof right_text, "(%.3f, %.3f)", right.x(), right.y());
         }
-        std::ostringstream err;
-        err.precision(2);
-        err << std::scientific << error_mm;
-        text << "  " << std::left << std::setw(9) << stereo_method_name(m) << std::right << std::setw(12) << err.str()
-             << std::setw(14) << fixed(depth_sd_mm, 2) << "\n";
+        std::snprintf(line, sizeof line, "%-20s %-28s %-20s %-20s %-9s %11.1e %13.2f\n", target_text, angles_text,
+                      left_text, right_text, stereo_method_name(m), error_mm, depth_sd_mm);
+        text << line;
         first = false;
       }
       rows.push_back({{"target_lab_mm", vector_json(Eigen::VectorXd(lab))},
@@ -66,7 +66,8 @@ void add_demo_command(CLI::App& app, Context& ctx) {
                       {"pixel_right", {right.x(), right.y()}},
                       {"stereo", methods}});
     }
-    text << "\nEach target reprojects to the image centre (255, 255) in both eyes; every stereo method recovers it.\n";
+    text << "\nEvery target lands on the image centre (255, 255) in both eyes and comes back from each stereo\n"
+            "method; depth sd is the first-order standard deviation for 1 px of noise on each pixel coordinate.\n";
     ctx.emit(Json{{"location", robot.location().to_degrees()}, {"targets", rows}}, text.str());
   });
 }
