@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "headkit/angles.hpp"
+#include "cpu_dispatch.hpp"
 #include "headkit/error.hpp"
 
 namespace headkit {
@@ -58,12 +59,6 @@ double Intrinsics::model_pixels_per_deg_y() const { return focal_px * aspect * d
 
 namespace {
 
-// On x86-64 also built for AVX2 + FMA and chosen at load time (see stereo_kernels.cpp).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
-#define HEADKIT_CPU_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define HEADKIT_CPU_CLONES
-#endif
 
 // Returns the index of the first point at or behind the lens plane, or -1. Branch-free in
 // the loop so it vectorizes; every pixel is written.

@@ -7,12 +7,6 @@
 namespace headkit {
 namespace {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // d(pixel)/d(point in camera), 2 x 3.
 Eigen::Matrix<double, 2, 3> projection_derivative(const Intrinsics& camera, const Eigen::Vector3d& p) {
   if (!(p.z() > 0)) throw BehindCamera("image_jacobian: the target is at or behind the lens plane");
@@ -54,7 +48,7 @@ Eigen::Matrix<double, 3, 6> flange_point_velocity_jacobian(const Pose<Lab, Flang
   const Eigen::Matrix3d rt = flange.rotation().transpose();
   Eigen::Matrix<double, 3, 6> m;
   m.leftCols<3>() = -rt;
-  m.rightCols<3>() = rt * skew(target - flange.origin());
+  m.rightCols<3>() = rt * skew_symmetric(target - flange.origin());
   return m;
 }
 

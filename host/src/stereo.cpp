@@ -11,12 +11,6 @@
 namespace headkit {
 namespace {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 Eigen::Matrix3d inverse_intrinsic_matrix(const Intrinsics& c) {
   const double fy = c.focal_px * c.aspect;
   Eigen::Matrix3d k_inv;
@@ -65,7 +59,7 @@ StereoRig::StereoRig(const HeadGeometry& head, const HeadAngles& angles, const I
   right.validate();
   // X_L = R X_R + t with (R, t) the right camera in the left one; E = [t]x R.
   const RigidTransform right_in_left = flange_to_left_ * right_pose_.transform();
-  const Eigen::Matrix3d essential = skew(right_in_left.translation()) * right_in_left.rotation();
+  const Eigen::Matrix3d essential = skew_symmetric(right_in_left.translation()) * right_in_left.rotation();
   const Eigen::Matrix3d f = inverse_intrinsic_matrix(left).transpose() * essential * inverse_intrinsic_matrix(right);
   fundamental_ = f / f.norm();  // scale is free; unit norm keeps niter2's arithmetic tame
   fill_kernel();

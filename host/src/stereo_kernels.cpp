@@ -1,5 +1,7 @@
 #include "stereo_kernels.hpp"
 
+#include "cpu_dispatch.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,14 +10,8 @@
 // -fopenmp-simd it needs no OpenMP runtime, and without it the pragma is ignored.
 #define HEADKIT_SIMD _Pragma("omp simd")
 
-// On x86-64 the block solver is also built for AVX2 + FMA (x86-64-v3) and picked at load
-// time by the CPU it runs on: twice the lanes where the machine has them, and the
-// portable baseline build (no -march=native) everywhere else.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
-#define HEADKIT_CPU_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define HEADKIT_CPU_CLONES
-#endif
+// The block solvers carry an AVX2 + FMA clone (cpu_dispatch.hpp): twice the lanes where the
+// machine has them.
 
 namespace headkit::detail {
 namespace {

@@ -52,6 +52,15 @@ TEST(Rigid, InPlaceFormsPostMultiply) {
   EXPECT_LT((t.translation() - Eigen::Vector3d(1, 12, 3)).norm(), 1e-12);
 }
 
+TEST(Rigid, SkewSymmetricIsTheCrossProduct) {
+  auto rng = test::make_rng(5);
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d v(test::uniform(rng, -5, 5), test::uniform(rng, -5, 5), test::uniform(rng, -5, 5));
+    const Eigen::Vector3d w(test::uniform(rng, -5, 5), test::uniform(rng, -5, 5), test::uniform(rng, -5, 5));
+    EXPECT_LT((skew_symmetric(v) * w - v.cross(w)).norm(), 1e-13);
+  }
+}
+
 TEST(Rigid, NormalizeHomogeneous) {
   EXPECT_LT((normalize_homogeneous(Eigen::Vector4d(2, 4, 6, 2)) - Eigen::Vector3d(1, 2, 3)).norm(), 1e-15);
   EXPECT_THROW(normalize_homogeneous(Eigen::Vector4d(1, 2, 3, 0)), InvalidArgument);

@@ -63,6 +63,13 @@ class RigidTransform {
 // finite) has no Cartesian form and throws InvalidArgument.
 Eigen::Vector3d normalize_homogeneous(const Eigen::Vector4d& point);
 
+// [v]x, the matrix of the cross product: skew_symmetric(v) * w == v.cross(w).
+inline Eigen::Matrix3d skew_symmetric(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
 // Largest deviation of R^T R from I and of det R from 1: how far from a rotation.
 double rotation_error(const Eigen::Matrix3d& r);
 
