@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_subdirectory(unit)
 add_subdirectory(cli)
+add_subdirectory(fixed_accuracy)
 add_subdirectory(compile_fail)
 add_subdirectory(consumer)
 if(HEADKIT_BUILD_BENCHMARKS)

@@ -2,7 +2,7 @@
 # with everything (the control: the file is otherwise fine); the wrong cases are built by
 # ctest, which passes only when the compiler rejects them for the frame mismatch.
 set(_frame_includes $<TARGET_PROPERTY:headkit_host,INTERFACE_INCLUDE_DIRECTORIES>)
-foreach(case 0 1 2 3)
+foreach(case 0 1 2 3 4)
   add_library(compile_fail_case${case} OBJECT wrong_frames.cpp)
   target_compile_definitions(compile_fail_case${case} PRIVATE HEADKIT_CASE=${case})
   # Headers only: no build dependency on the library, so ctest can build these alone.
@@ -14,7 +14,7 @@ foreach(case 0 1 2 3)
              COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_fail_case${case})
     # Must fail, and for the frame mismatch (no operator*/conversion), not for anything else.
     set_tests_properties(frames.wrong_composition_rejected.case${case} PROPERTIES
-      PASS_REGULAR_EXPRESSION "no match for [^ ]*operator[*]|conversion from [^ ]*Point<headkit::frame::Lab>[^ ]* to non-scalar type [^ ]*Point<headkit::frame::Flange>"
+      PASS_REGULAR_EXPRESSION "no match for [^ ]*operator[*+]|conversion from [^ ]*Point<headkit::frame::Lab>[^ ]* to non-scalar type [^ ]*Point<headkit::frame::Flange>"
       RESOURCE_LOCK build_tree)
   endif()
 endforeach()

@@ -1,6 +1,8 @@
 // Compiled once per HEADKIT_CASE. Case 0 is the control and must compile; every other
-// case mixes frames and must be rejected by the compiler (tests/compile_fail/CMakeLists).
+// case mixes frames (or fixed-point units) and must be rejected by the compiler
+// (tests/compile_fail/CMakeLists).
 #include "headkit/headkit.hpp"
+#include "headkit/shared/fixed.hpp"
 
 using namespace headkit;
 
@@ -25,5 +27,9 @@ int main() {
   // A result in LAB stored as a point in FLANGE.
   const Point<Flange> p = (flange * left_in_flange) * seen_by_left;
   return p.z() > 0;
+#elif HEADKIT_CASE == 4
+  // Fixed point: millimetres plus pixels.
+  const auto nonsense = fx::Millimetres::from_double(1) + fx::Pixels::from_double(2);
+  return nonsense.raw;
 #endif
 }

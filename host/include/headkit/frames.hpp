@@ -2,13 +2,9 @@
 // or a point carries its frame in its type and the compiler keeps them apart.
 #pragma once
 
-#include <cstdint>
+#include "headkit/shared/eye.hpp"
 
 namespace headkit {
-
-enum class Eye : std::uint8_t { left, right };
-
-constexpr const char* eye_name(Eye eye) { return eye == Eye::left ? "left" : "right"; }
 
 namespace frame {
 struct Lab {        static constexpr const char* name = "LAB"; };

@@ -1,0 +1,12 @@
+add_library(headkit_fixed_accuracy_measure STATIC measure.cpp)
+target_link_libraries(headkit_fixed_accuracy_measure PUBLIC headkit::host headkit::shared)
+headkit_strict(headkit_fixed_accuracy_measure)
+
+add_executable(headkit_fixed_accuracy report.cpp)
+target_link_libraries(headkit_fixed_accuracy PRIVATE headkit_fixed_accuracy_measure)
+headkit_strict(headkit_fixed_accuracy)
+
+add_executable(headkit_fixed_accuracy_tests test_fixed_accuracy.cpp)
+target_link_libraries(headkit_fixed_accuracy_tests PRIVATE headkit_fixed_accuracy_measure GTest::gtest_main)
+headkit_strict(headkit_fixed_accuracy_tests)
+gtest_discover_tests(headkit_fixed_accuracy_tests DISCOVERY_TIMEOUT 60)
