@@ -35,4 +35,8 @@ if(HEADKIT_HOST_BUILD)
     enable_testing()
     add_subdirectory(tests)
   endif()
+elseif(TARGET headkit_board_qemu_an386)
+  # Cortex-M4 images that run under QEMU: the golden-vector check and the cost probes.
+  add_subdirectory(tests/golden)
+  add_subdirectory(tests/bench/m4)
 endif()

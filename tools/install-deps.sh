@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev                           # host math
   libcli11-dev nlohmann-json3-dev         # the CLI's argument parsing and JSON
   libgtest-dev libbenchmark-dev           # tests and benchmarks
+  qemu-system-arm                         # runs the Cortex-M4 images (golden vectors, costs)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M builds
 )
 if [[ "${1:-}" == "--bench" ]]; then packages+=(libopencv-calib3d-dev); fi

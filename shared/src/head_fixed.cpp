@@ -45,19 +45,39 @@ CamPose cam_pose(const HeadGeometry& head, Eye eye, Angle alt, Angle az) {
   return pose;
 }
 
-Status aim_eye(const HeadGeometry& head, Eye eye, const Vec3mm& target, Angle& alt_out, Angle& az_out) {
-  // Relative to the point where the tilt axis meets this eye's yaw plane.
-  const Millimetres qx = target.x - head.eye_offset(eye);
+namespace {
+
+// The altitude that puts a FLANGE point in the plane of both optic axes: relative to the
+// tilt axis, alt = atan2(-q_y, q_z) - asin(d / h). The same for both eyes.
+Status altitude_for(const HeadGeometry& head, const Vec3mm& target, Angle& alt) {
   const Millimetres qy = target.y - head.neck_offset;
   const Millimetres qz = target.z;
   const Millimetres d = -head.alt_offset;
   const Millimetres h = hypot(qy, qz);
   if (h <= d) return Status::inside_altitude_circle;
-  const Angle alt = atan2((-qy).raw, qz.raw) - asin(ratio(d, h));
-  const SinCos a = sincos(alt);
-  const Millimetres forward = scale(qz, a.cos) - scale(qy, a.sin);
-  if (hypot(qx, forward) <= head.az_offset) return Status::too_close;
-  const Angle az = atan2(qx.raw, forward.raw);
+  alt = atan2((-qy).raw, qz.raw) - asin(ratio(d, h));
+  return Status::ok;
+}
+
+// One eye's azimuth once the altitude is known: atan2(q_x, q_z cos(alt) - q_y sin(alt)).
+Status azimuth_for(const HeadGeometry& head, Eye eye, const Vec3mm& target, const SinCos& alt, Angle& az) {
+  const Millimetres qx = target.x - head.eye_offset(eye);
+  const Millimetres qy = target.y - head.neck_offset;
+  const Millimetres forward = scale(target.z, alt.cos) - scale(qy, alt.sin);
+  // Beyond the lens along the optic axis: |(q_x, forward)| > AZ_OFFSET, compared squared.
+  const int64_t reach2 = int64_t{qx.raw} * qx.raw + int64_t{forward.raw} * forward.raw;
+  if (reach2 <= int64_t{head.az_offset.raw} * head.az_offset.raw) return Status::too_close;
+  az = atan2(qx.raw, forward.raw);
+  return Status::ok;
+}
+
+}  // namespace
+
+Status aim_eye(const HeadGeometry& head, Eye eye, const Vec3mm& target, Angle& alt_out, Angle& az_out) {
+  Angle alt, az;
+  Status s = altitude_for(head, target, alt);
+  if (s == Status::ok) s = azimuth_for(head, eye, target, sincos(alt), az);
+  if (s != Status::ok) return s;
   if (!alt.within(head.max_alt) || !az.within(head.max_az)) return Status::out_of_range;
   alt_out = alt;
   az_out = az;
@@ -65,13 +85,17 @@ Status aim_eye(const HeadGeometry& head, Eye eye, const Vec3mm& target, Angle& a
 }
 
 Status fixate(const HeadGeometry& head, const Vec3mm& target, HeadAngles& angles) {
-  Angle alt_left, az_left, alt_right, az_right;
-  const Status left = aim_eye(head, Eye::left, target, alt_left, az_left);
-  if (left != Status::ok) return left;
-  const Status right = aim_eye(head, Eye::right, target, alt_right, az_right);
-  if (right != Status::ok) return right;
-  // Both eyes computed the altitude from the same (q_y, q_z): the tilt axis is shared.
-  angles = {alt_left, az_left, az_right};
+  // One altitude (the tilt axis is shared), then each eye's azimuth.
+  Angle alt, az_left, az_right;
+  Status s = altitude_for(head, target, alt);
+  const SinCos a = sincos(alt);
+  if (s == Status::ok) s = azimuth_for(head, Eye::left, target, a, az_left);
+  if (s == Status::ok) s = azimuth_for(head, Eye::right, target, a, az_right);
+  if (s != Status::ok) return s;
+  if (!alt.within(head.max_alt) || !az_left.within(head.max_az) || !az_right.within(head.max_az)) {
+    return Status::out_of_range;
+  }
+  angles = {alt, az_left, az_right};
   return Status::ok;
 }
 

@@ -1,0 +1,15 @@
+# mps2-an386 (Cortex-M4F) as QEMU models it: startup, vector table, linker script, polled
+# UART0, SysTick timing and semihosting exit. Test and measurement images link this.
+add_library(headkit_board_qemu_an386 STATIC startup.cpp board.cpp)
+target_include_directories(headkit_board_qemu_an386 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(headkit_board_qemu_an386 PRIVATE -ffreestanding)
+headkit_strict(headkit_board_qemu_an386)
+set(HEADKIT_QEMU_AN386_LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/linker.ld CACHE INTERNAL "")
+
+# An executable for the board: its own startup (no crt0), the linker script, nano newlib.
+function(headkit_qemu_an386_executable target)
+  target_link_libraries(${target} PRIVATE -Wl,--whole-archive headkit_board_qemu_an386 -Wl,--no-whole-archive)
+  target_link_options(${target} PRIVATE -nostartfiles -T${HEADKIT_QEMU_AN386_LINKER_SCRIPT}
+                      -Wl,-Map=$<TARGET_FILE:${target}>.map)
+  set_target_properties(${target} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${HEADKIT_QEMU_AN386_LINKER_SCRIPT})
+endfunction()

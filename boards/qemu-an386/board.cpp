@@ -1,0 +1,88 @@
+#include "board.hpp"
+
+namespace headkit::board {
+namespace {
+
+struct CmsdkUart {
+  volatile uint32_t data;
+  volatile uint32_t state;  // bit 0 TX full, bit 1 RX full
+  volatile uint32_t ctrl;   // bit 0 TX enable, bit 1 RX enable
+  volatile uint32_t intstatus;
+  volatile uint32_t bauddiv;
+};
+CmsdkUart& uart0() { return *reinterpret_cast<CmsdkUart*>(0x40004000u); }
+
+struct SysTick {
+  volatile uint32_t csr, rvr, cvr, calib;
+};
+SysTick& systick() { return *reinterpret_cast<SysTick*>(0xE000E010u); }
+
+volatile uint32_t g_systick_wraps = 0;
+
+}  // namespace
+
+void uart_init() {
+  uart0().bauddiv = 16;
+  uart0().ctrl = 0x3;
+}
+
+void uart_write(char c) {
+  while (uart0().state & 1u) {
+  }
+  uart0().data = static_cast<uint8_t>(c);
+}
+
+void uart_write(const char* s) {
+  while (*s) uart_write(*s++);
+}
+
+void uart_write_dec(int64_t v) {
+  char buf[24];
+  int n = 0;
+  uint64_t u = v < 0 ? uint64_t(0) - uint64_t(v) : uint64_t(v);
+  do {
+    buf[n++] = static_cast<char>('0' + u % 10);
+    u /= 10;
+  } while (u != 0);
+  if (v < 0) uart_write('-');
+  while (n > 0) uart_write(buf[--n]);
+}
+
+void uart_write_hex(uint64_t v, int digits) {
+  for (int i = digits - 1; i >= 0; --i) uart_write("0123456789abcdef"[(v >> (4 * i)) & 0xF]);
+}
+
+void ticks_start() {
+  g_systick_wraps = 0;
+  systick().rvr = 0x00FFFFFFu;
+  systick().cvr = 0;
+  systick().csr = 0x7;  // enable, interrupt, processor clock
+  // The counter reads 0 until its first reload; a start taken then would be a whole
+  // period off.
+  while (systick().cvr == 0) {
+  }
+}
+
+uint64_t ticks_now() {
+  // Re-read if a wrap landed between the two reads.
+  uint32_t wraps, count;
+  do {
+    wraps = g_systick_wraps;
+    count = systick().cvr;
+  } while (wraps != g_systick_wraps);
+  return uint64_t{wraps} * 0x01000000u + (0x00FFFFFFu - count);
+}
+
+[[noreturn]] void exit(int status) {
+  // SYS_EXIT_EXTENDED (0x20) with {ADP_Stopped_ApplicationExit, status}.
+  volatile uint32_t block[2] = {0x20026u, static_cast<uint32_t>(status)};
+  register uint32_t r0 __asm__("r0") = 0x20;
+  register volatile uint32_t* r1 __asm__("r1") = block;
+  __asm__ volatile("bkpt 0xAB" : : "r"(r0), "r"(r1) : "memory");
+  for (;;) {
+  }
+}
+
+extern "C" void headkit_systick_handler() { g_systick_wraps = g_systick_wraps + 1; }
+
+}  // namespace headkit::board
