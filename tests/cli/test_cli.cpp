@@ -186,6 +186,23 @@ TEST(Cli, BadInputIsAOneLineErrorNamingWhatWasWrong) {
   expect_one_line_error(run("nosuchcommand"), "nosuchcommand");
 }
 
+TEST(Cli, FixedOptionRunsTheFirmwarePathBesideTheDoubleOne) {
+  const CliRun r = run("fixate 100 -150 1500 --fixed --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  const double alt = j.at("alt"), fixed_alt = j.at("fixed").at("alt");
+  EXPECT_NEAR(j.at("difference_deg").at("alt").get<double>(), fixed_alt - alt, 1e-12);
+  EXPECT_NE(fixed_alt, alt);  // two computations, not one printed twice
+  EXPECT_LT(std::abs(fixed_alt - alt), 1e-5);
+  EXPECT_LT(j.at("fixed_reprojection_px").at("left").get<double>(), 0.01);
+  EXPECT_LT(j.at("fixed_reprojection_px").at("right").get<double>(), 0.01);
+  const CliRun p = run("project right 3 -4 100 -150 1500 --fixed --json");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_LT(std::abs(p.json().at("difference_px").at(0).get<double>()), 0.01);
+  EXPECT_NEAR(p.json().at("fixed").at("pixel").at(1).get<double>(), p.json().at("pixel").at(1).get<double>(), 0.01);
+  expect_one_line_error(run("fixate 0 -149.2 30 --fixed"), "altitude-offset circle");
+}
+
 TEST(Cli, NegativeNumbersWithoutALeadingZeroArePositionals) {
   const CliRun r = run("fixate -.5 -214.3 2000 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

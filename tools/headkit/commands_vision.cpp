@@ -9,18 +9,53 @@ namespace headkit::cli {
 
 void add_vision_commands(CLI::App& app, Context& ctx) {
   {
-    auto p = std::make_shared<std::array<double, 3>>();
+    struct Args {
+      std::array<double, 3> p{};
+      bool fixed = false;
+    };
+    auto args = std::make_shared<Args>();
     auto* cmd = app.add_subcommand("fixate", "head angles (alt, az_left, az_right) that fixate a FLANGE point X Y Z");
-    cmd->add_option("X", (*p)[0], "mm")->required();
-    cmd->add_option("Y", (*p)[1], "mm")->required();
-    cmd->add_option("Z", (*p)[2], "mm")->required();
-    cmd->callback([&ctx, p] {
-      const HeadAngles a = fixate(HeadGeometry{}, Point<Flange>((*p)[0], (*p)[1], (*p)[2]));
-      ctx.emit(Json{{"alt", rad_to_deg(a.alt_rad)},
-                    {"az_left", rad_to_deg(a.az_left_rad)},
-                    {"az_right", rad_to_deg(a.az_right_rad)}},
-               "alt " + fixed(rad_to_deg(a.alt_rad)) + "  az_left " + fixed(rad_to_deg(a.az_left_rad)) + "  az_right " +
-                   fixed(rad_to_deg(a.az_right_rad)) + " deg\n");
+    cmd->add_option("X", args->p[0], "mm")->required();
+    cmd->add_option("Y", args->p[1], "mm")->required();
+    cmd->add_option("Z", args->p[2], "mm")->required();
+    cmd->add_flag("--fixed", args->fixed,
+                  "also run the firmware's fixed-point code and print both, their difference, and how far the "
+                  "fixed angles put the point from each image centre");
+    cmd->callback([&ctx, args] {
+      const HeadGeometry head;
+      const Point<Flange> target(args->p[0], args->p[1], args->p[2]);
+      const HeadAngles a = fixate(head, target);
+      auto angles_json = [](const HeadAngles& h) {
+        return Json{{"alt", rad_to_deg(h.alt_rad)}, {"az_left", rad_to_deg(h.az_left_rad)},
+                    {"az_right", rad_to_deg(h.az_right_rad)}};
+      };
+      auto angles_text = [](const char* label, const HeadAngles& h, int decimals) {
+        return std::string(label) + "alt " + fixed(rad_to_deg(h.alt_rad), decimals) + "  az_left " +
+               fixed(rad_to_deg(h.az_left_rad), decimals) + "  az_right " + fixed(rad_to_deg(h.az_right_rad), decimals) +
+               " deg\n";
+      };
+      Json doc = angles_json(a);
+      if (!args->fixed) {
+        ctx.emit(doc, angles_text("", a, 4));
+        return;
+      }
+      // The firmware sees the point in Q15.16 mm; reproject its answer in double.
+      const HeadAngles f = fixate_fixed(head, target);
+      const Point<Flange> seen = from_fixed(to_fixed(target));
+      const Intrinsics camera;
+      const Pixel left = project(camera, cam_pos<Eye::left>(head, f), seen);
+      const Pixel right = project(camera, cam_pos<Eye::right>(head, f), seen);
+      const HeadAngles diff{f.alt_rad - a.alt_rad, f.az_left_rad - a.az_left_rad, f.az_right_rad - a.az_right_rad};
+      const double left_px = (left - Pixel(camera.centre_x_px, camera.centre_y_px)).norm();
+      const double right_px = (right - Pixel(camera.centre_x_px, camera.centre_y_px)).norm();
+      doc["fixed"] = angles_json(f);
+      doc["difference_deg"] = angles_json(diff);
+      doc["fixed_reprojection_px"] = {{"left", left_px}, {"right", right_px}};
+      std::ostringstream text;
+      text << angles_text("double  ", a, 9) << angles_text("fixed   ", f, 9) << angles_text("diff    ", diff, 9)
+           << "fixed angles put the point " << left_px << " px (left) and " << right_px
+           << " px (right) from the image centres\n";
+      ctx.emit(doc, text.str());
     });
   }
   {
@@ -28,9 +63,11 @@ void add_vision_commands(CLI::App& app, Context& ctx) {
       std::string eye;
       double alt_deg = 0, az_deg = 0;
       std::array<double, 3> p{};
+      bool fixed = false;
     };
     auto args = std::make_shared<Args>();
     auto* cmd = app.add_subcommand("project", "pixel (x_hat, y_hat) of a FLANGE point in one eye at (ALT, AZ)");
+    cmd->add_flag("--fixed", args->fixed, "also run the firmware's fixed-point projection; print both and the difference");
     cmd->add_option("eye", args->eye, "left or right")->required()->check(CLI::IsMember({"left", "right"}));
     cmd->add_option("ALT", args->alt_deg, "deg")->required();
     cmd->add_option("AZ", args->az_deg, "deg")->required();
@@ -40,8 +77,20 @@ void add_vision_commands(CLI::App& app, Context& ctx) {
     cmd->callback([&ctx, args] {
       const Eye eye = args->eye == "left" ? Eye::left : Eye::right;
       const RigidTransform cam = cam_pos_transform(HeadGeometry{}, eye, deg_to_rad(args->alt_deg), deg_to_rad(args->az_deg));
-      const Pixel px = Intrinsics{}.project(cam.inverse().apply(Eigen::Vector3d(args->p[0], args->p[1], args->p[2])));
-      ctx.emit(Json{{"pixel", {px.x(), px.y()}}}, "x_hat " + fixed(px.x()) + "  y_hat " + fixed(px.y()) + " px\n");
+      const Point<Flange> point(args->p[0], args->p[1], args->p[2]);
+      const Pixel px = Intrinsics{}.project(cam.inverse().apply(point.vector()));
+      if (!args->fixed) {
+        ctx.emit(Json{{"pixel", {px.x(), px.y()}}}, "x_hat " + fixed(px.x()) + "  y_hat " + fixed(px.y()) + " px\n");
+        return;
+      }
+      const Pixel fp = project_fixed(HeadGeometry{}, Intrinsics{}, eye, deg_to_rad(args->alt_deg),
+                                     deg_to_rad(args->az_deg), point);
+      ctx.emit(Json{{"pixel", {px.x(), px.y()}},
+                    {"fixed", {{"pixel", {fp.x(), fp.y()}}}},
+                    {"difference_px", {fp.x() - px.x(), fp.y() - px.y()}}},
+               "double  x_hat " + fixed(px.x(), 6) + "  y_hat " + fixed(px.y(), 6) + " px\nfixed   x_hat " +
+                   fixed(fp.x(), 6) + "  y_hat " + fixed(fp.y(), 6) + " px\ndiff    " + fixed(fp.x() - px.x(), 6) +
+                   "  " + fixed(fp.y() - px.y(), 6) + " px\n");
     });
   }
   {

@@ -5,6 +5,7 @@
 #include "headkit/angles.hpp"
 #include "headkit/camera.hpp"
 #include "headkit/error.hpp"
+#include "headkit/fixed_point.hpp"
 #include "headkit/frames.hpp"
 #include "headkit/gaze_jacobian.hpp"
 #include "headkit/head_geometry.hpp"
