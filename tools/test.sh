@@ -2,7 +2,8 @@
 # The whole test suite: install what is missing, then
 #   1. Release build, every GoogleTest suite, CLI contract, compile-fail and package tests;
 #   2. the same suite again built with AddressSanitizer + UndefinedBehaviorSanitizer;
-#   3. the freestanding parts (shared/) cross-built for Cortex-M4, M3 and M0+.
+#   3. the freestanding parts (shared/) cross-built for Cortex-M4, M3 and M0+, and the
+#      Cortex-M4 cost image run under QEMU (tools/m4-cost.sh prints its figures).
 # Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,4 +26,9 @@ for cpu in cortex-m4 cortex-m3 cortex-m0plus; do
   cmake --build "build/arm-$cpu" -j"$jobs" >/dev/null
   echo "  $cpu: ok"
 done
+timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial stdio -icount shift=0 \
+  -semihosting-config enable=on,target=native -kernel build/arm-cortex-m4/tests/bench/m4/headkit_m4_cost.elf |
+  tr -d '\r' | grep -q '^cost done$'
+echo "  cortex-m4 cost image: ran under QEMU"
+
 echo "all tests passed"

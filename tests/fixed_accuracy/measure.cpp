@@ -94,17 +94,14 @@ std::vector<Measurement> measure_functions(double scale) {
   }
   {
     // Every 16-bit Q30 sine (k * 2^15) and random Q30 values.
-    Worst w, w99;
+    Worst w;
     std::uniform_int_distribution<std::int32_t> any(-(1 << 30), 1 << 30);
     auto check = [&](std::int32_t s) {
-      const double e = angle_error(fx::asin(fx::Q30::from_raw(s)), std::asin(s / 1073741824.0L));
-      w.add(e);
-      if (std::abs(s) <= 0.99 * (1 << 30)) w99.add(e);
+      w.add(angle_error(fx::asin(fx::Q30::from_raw(s)), std::asin(s / 1073741824.0L)));
     };
     for (std::int32_t k = -32768; k <= 32768; ++k) check(k * 32768);
     for (std::uint64_t i = 0; i < count(2e6, scale); ++i) check(any(rng));
-    out.push_back({"asin (|s| <= 0.99)", "every 16-bit Q30 sine, + random", w99.samples, w99.value, "rad", 5e-9});
-    out.push_back({"asin (|s| <= 1)", "as above, to +-1 (ill-conditioned at the ends)", w.samples, w.value, "rad", 1e-4});
+    out.push_back({"asin", "every 16-bit Q30 sine in [-1, 1], + random", w.samples, w.value, "rad", 5e-9});
   }
   {
     // isqrt: exact. Error counted as (result - floor(sqrt)) in integer steps.

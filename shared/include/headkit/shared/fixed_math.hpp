@@ -2,11 +2,11 @@
 // bit-identical on every target. Worst-case errors against long-double references,
 // measured exhaustively over 16-bit inputs and densely at random
 // (tests/unit/test_fixed_math.cpp, table in docs/fixed-point.md):
-//   sin, cos      <= 1.0e-9        (goal 2e-9; Q30 output, LSB 9.3e-10)
-//   atan2         <= 2.2e-9 rad    (goal 5e-9; binary-angle output, LSB 1.46e-9 rad)
-//   asin          <= 3e-9 rad for |s| <= 0.99
-//   isqrt         exact floor / nearest
-//   reciprocal    <= 0.5 LSB (correctly rounded)
+//   sin, cos      7.1e-10          (goal 2e-9; Q30 output, LSB 9.3e-10)
+//   atan2         1.45e-9 rad      (goal 5e-9; binary-angle output, LSB 1.46e-9 rad)
+//   asin          1.9e-9 rad       over all of [-1, 1]
+//   isqrt         exact (floor, or nearest)
+//   reciprocal    0.5 LSB          (correctly rounded)
 #pragma once
 
 #include <stdint.h>
