@@ -14,7 +14,9 @@ else()
   set(_headkit_arm_flags "-mcpu=${HEADKIT_ARM_CPU} -mthumb -mfloat-abi=soft")
 endif()
 set(CMAKE_C_FLAGS_INIT "${_headkit_arm_flags} -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${_headkit_arm_flags} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti")
+# -Wno-psabi: GCC notes an ABI change from 7.1 for small structs passed by value; every
+# part of an image is built by this one compiler, so the note says nothing useful.
+set(CMAKE_CXX_FLAGS_INIT "${_headkit_arm_flags} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -Wno-psabi")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-Wl,--gc-sections --specs=nano.specs")
 
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
