@@ -1,0 +1,75 @@
+// One frame on the wire:
+//   COBS( header(9) | payload(0..241) | CRC-32C(4) ) 0x00
+// header: version u8, message id u8, sequence u16, flags u8, sender time_us u32, all
+// little-endian. The CRC covers header and payload. A frame is at most 254 bytes before
+// stuffing, so COBS adds exactly one byte: 6 bytes of framing (stuffing, delimiter, CRC)
+// on top of the 9-byte header. Freestanding, no allocation.
+#pragma once
+
+#include <stddef.h>
+#include <stdint.h>
+
+namespace headkit::protocol {
+
+inline constexpr uint8_t kProtocolVersion = 1;
+inline constexpr size_t kHeaderSize = 9;
+inline constexpr size_t kCrcSize = 4;
+inline constexpr size_t kMaxFrameSize = 254;  // header + payload + CRC, before stuffing
+inline constexpr size_t kMaxPayloadSize = kMaxFrameSize - kHeaderSize - kCrcSize;  // 241
+inline constexpr size_t kMaxWireSize = kMaxFrameSize + 2;  // + COBS code byte + delimiter
+inline constexpr size_t kFramingOverhead = 1 + 1 + kCrcSize;
+
+struct FrameHeader {
+  uint8_t version = kProtocolVersion;
+  uint8_t message_id = 0;
+  uint16_t sequence = 0;
+  uint8_t flags = 0;
+  uint32_t time_us = 0;
+};
+
+// Header and payload to wire bytes, delimiter included. Returns the byte count, or 0 if
+// the payload is longer than kMaxPayloadSize or `capacity` is short.
+size_t encode_frame(const FrameHeader& header, const uint8_t* payload, size_t payload_size, uint8_t* wire,
+                    size_t capacity);
+
+enum class FrameError : uint8_t { none, too_long, bad_stuffing, too_short, bad_crc, bad_version };
+
+// Counts of what a decoder saw, for the link statistics.
+struct FrameCounters {
+  uint32_t frames = 0;        // good frames delivered
+  uint32_t too_long = 0;      // more than kMaxWireSize bytes before a delimiter
+  uint32_t bad_stuffing = 0;  // malformed COBS
+  uint32_t too_short = 0;     // shorter than header + CRC
+  uint32_t bad_crc = 0;
+  uint32_t bad_version = 0;
+  uint32_t bytes_dropped = 0;  // bytes of every rejected frame
+};
+
+// Byte-at-a-time receiver: feed every byte from the line; after push() returns true the
+// frame's header and payload are valid until the next push(). Any garbage, truncation or
+// corruption is dropped and counted, and decoding restarts at the next delimiter.
+class FrameDecoder {
+ public:
+  bool push(uint8_t byte);
+
+  const FrameHeader& header() const { return header_; }
+  const uint8_t* payload() const { return decoded_ + kHeaderSize; }
+  size_t payload_size() const { return payload_size_; }
+  FrameError last_error() const { return last_error_; }
+  const FrameCounters& counters() const { return counters_; }
+
+ private:
+  bool finish_frame();
+  void reject(FrameError error);
+
+  uint8_t wire_[kMaxWireSize] = {};
+  uint8_t decoded_[kMaxFrameSize] = {};
+  size_t wire_size_ = 0;
+  bool overflowed_ = false;
+  FrameHeader header_;
+  size_t payload_size_ = 0;
+  FrameError last_error_ = FrameError::none;
+  FrameCounters counters_;
+};
+
+}  // namespace headkit::protocol
