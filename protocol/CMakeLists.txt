@@ -1,7 +1,7 @@
 # protocol/: the portable frame codec (COBS, CRC-32C, header) used by the firmware, the
 # simulator and the host alike. Freestanding: no heap, exceptions or OS. Messages, the
 # schema and the reliability layer are still to come (issue 4).
-add_library(headkit_protocol STATIC src/cobs.cpp src/frame.cpp)
+add_library(headkit_protocol STATIC src/cobs.cpp src/frame.cpp src/schema_check.cpp)
 add_library(headkit::protocol ALIAS headkit_protocol)
 target_include_directories(headkit_protocol PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,0 +1,340 @@
+// Every message of the protocol, defined once: each struct lists its fields in one
+// `fields` function, from which both ends get the encoder, the decoder, the payload size
+// and the schema hash (wire.hpp). Angles are binary-angle steps (2^32 per turn) as int32,
+// velocities in steps per millisecond, accelerations in steps per millisecond squared,
+// pixels Q15.16. Freestanding.
+#pragma once
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "headkit/protocol/wire.hpp"
+
+namespace headkit::protocol {
+
+inline constexpr int kAxes = 3;  // alt, az_left, az_right
+
+// How a message travels (the reliability layer treats each class its own way).
+enum class Traffic : uint8_t {
+  setpoint,   // latest wins; stale or out-of-order ones are dropped
+  command,    // acknowledged, retransmitted, executed exactly once
+  reply,      // ack / nak / identify / stats answers
+  telemetry,  // sequence-numbered stream; loss is counted
+  event,      // fault reports and debug text
+};
+
+#define HEADKIT_MESSAGE(ID, NAME, TRAFFIC)                 \
+  static constexpr uint8_t kId = ID;                       \
+  static constexpr const char* kName = NAME;               \
+  static constexpr Traffic kTraffic = Traffic::TRAFFIC;
+
+struct IdentifyRequest {
+  HEADKIT_MESSAGE(0x01, "identify_request", command)
+  template <class S, class V> static constexpr void fields(S&, V&) {}
+  constexpr bool valid() const { return true; }
+};
+
+struct Identify {
+  HEADKIT_MESSAGE(0x02, "identify", reply)
+  uint8_t protocol_version = 0;
+  Text<24> firmware_build;
+  Text<16> board;
+  uint32_t schema_hash = 0;
+  uint8_t axis_count = 0;
+  Text<8> axis_name_0, axis_name_1, axis_name_2;
+  int32_t joint_min[kAxes] = {};
+  int32_t joint_max[kAxes] = {};
+  int32_t counts_per_rev[kAxes] = {};
+  uint32_t loop_rate_hz = 0;
+  uint8_t receive_window = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("protocol_version", s.protocol_version);
+    v.field("firmware_build", s.firmware_build);
+    v.field("board", s.board);
+    v.field("schema_hash", s.schema_hash);
+    v.field("axis_count", s.axis_count);
+    v.field("axis_name_0", s.axis_name_0);
+    v.field("axis_name_1", s.axis_name_1);
+    v.field("axis_name_2", s.axis_name_2);
+    v.field("joint_min", s.joint_min);
+    v.field("joint_max", s.joint_max);
+    v.field("counts_per_rev", s.counts_per_rev);
+    v.field("loop_rate_hz", s.loop_rate_hz);
+    v.field("receive_window", s.receive_window);
+  }
+  constexpr bool valid() const { return axis_count <= kAxes && receive_window > 0; }
+};
+
+struct AxisTargets {
+  HEADKIT_MESSAGE(0x10, "axis_targets", setpoint)
+  static constexpr uint8_t kHasVelocity = 1, kHasApplyTime = 2;
+  int32_t angle[kAxes] = {};
+  int32_t velocity[kAxes] = {};  // feed-forward, when kHasVelocity
+  uint8_t flags = 0;
+  uint32_t apply_at_us = 0;      // MCU time, when kHasApplyTime
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("angle", s.angle);
+    v.field("velocity", s.velocity);
+    v.field("flags", s.flags);
+    v.field("apply_at_us", s.apply_at_us);
+  }
+  constexpr bool valid() const { return (flags & ~(kHasVelocity | kHasApplyTime)) == 0; }
+};
+
+struct FixationTarget {
+  HEADKIT_MESSAGE(0x11, "fixation_target", setpoint)
+  uint8_t eye = 0;  // 0 left, 1 right
+  int32_t pixel_x = 0, pixel_y = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("eye", s.eye);
+    v.field("pixel_x", s.pixel_x);
+    v.field("pixel_y", s.pixel_y);
+  }
+  constexpr bool valid() const { return eye <= 1; }
+};
+
+struct SetLimits {
+  HEADKIT_MESSAGE(0x20, "set_limits", command)
+  uint8_t axis = 0;
+  int32_t min_angle = 0, max_angle = 0, max_velocity = 0, max_acceleration = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("axis", s.axis);
+    v.field("min_angle", s.min_angle);
+    v.field("max_angle", s.max_angle);
+    v.field("max_velocity", s.max_velocity);
+    v.field("max_acceleration", s.max_acceleration);
+  }
+  constexpr bool valid() const {
+    return axis < kAxes && min_angle < max_angle && max_velocity > 0 && max_acceleration > 0;
+  }
+};
+
+struct SetGains {
+  HEADKIT_MESSAGE(0x21, "set_gains", command)
+  uint8_t axis = 0;
+  int32_t position_kp = 0, velocity_kp = 0, velocity_ki = 0, acceleration_ff = 0, integrator_limit = 0;  // Q16
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("axis", s.axis);
+    v.field("position_kp", s.position_kp);
+    v.field("velocity_kp", s.velocity_kp);
+    v.field("velocity_ki", s.velocity_ki);
+    v.field("acceleration_ff", s.acceleration_ff);
+    v.field("integrator_limit", s.integrator_limit);
+  }
+  constexpr bool valid() const {
+    return axis < kAxes && position_kp >= 0 && velocity_kp >= 0 && velocity_ki >= 0 && integrator_limit >= 0;
+  }
+};
+
+struct Enable {
+  HEADKIT_MESSAGE(0x23, "enable", command)
+  uint8_t axis_mask = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("axis_mask", s.axis_mask); }
+  constexpr bool valid() const { return axis_mask != 0 && axis_mask < (1 << kAxes); }
+};
+
+struct Disable {
+  HEADKIT_MESSAGE(0x24, "disable", command)
+  uint8_t axis_mask = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("axis_mask", s.axis_mask); }
+  constexpr bool valid() const { return axis_mask != 0 && axis_mask < (1 << kAxes); }
+};
+
+struct EStop {
+  HEADKIT_MESSAGE(0x25, "estop", command)
+  uint8_t reason = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("reason", s.reason); }
+  constexpr bool valid() const { return true; }
+};
+
+struct TelemetryRequest {
+  HEADKIT_MESSAGE(0x26, "telemetry_request", command)
+  uint16_t rate_hz = 0;  // 0 stops the stream
+  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("rate_hz", s.rate_hz); }
+  constexpr bool valid() const { return rate_hz <= 10000; }
+};
+
+struct StatsRequest {
+  HEADKIT_MESSAGE(0x27, "stats_request", command)
+  template <class S, class V> static constexpr void fields(S&, V&) {}
+  constexpr bool valid() const { return true; }
+};
+
+struct Ack {
+  HEADKIT_MESSAGE(0x30, "ack", reply)
+  uint16_t sequence = 0;  // of the command acknowledged
+  uint8_t message_id = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("sequence", s.sequence);
+    v.field("message_id", s.message_id);
+  }
+  constexpr bool valid() const { return true; }
+};
+
+// Why a command was refused.
+enum class NakReason : uint8_t {
+  unknown_message = 1,
+  wrong_length = 2,
+  out_of_range = 3,
+  beyond_limits = 4,
+  schema_mismatch = 5,
+  not_enabled = 6,
+  faulted = 7,
+};
+
+struct Nak {
+  HEADKIT_MESSAGE(0x31, "nak", reply)
+  uint16_t sequence = 0;
+  uint8_t message_id = 0;
+  uint8_t reason = 0;  // NakReason
+  int32_t detail = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("sequence", s.sequence);
+    v.field("message_id", s.message_id);
+    v.field("reason", s.reason);
+    v.field("detail", s.detail);
+  }
+  constexpr bool valid() const { return reason >= 1 && reason <= 7; }
+};
+
+struct Telemetry {
+  HEADKIT_MESSAGE(0x40, "telemetry", telemetry)
+  int32_t position[kAxes] = {};
+  int32_t velocity[kAxes] = {};
+  int32_t target[kAxes] = {};
+  int16_t effort[kAxes] = {};  // per mille of the output limit
+  uint8_t state[kAxes] = {};
+  uint32_t faults = 0;
+  uint32_t rx_frames = 0, rx_errors = 0, stale_setpoints = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("position", s.position);
+    v.field("velocity", s.velocity);
+    v.field("target", s.target);
+    v.field("effort", s.effort);
+    v.field("state", s.state);
+    v.field("faults", s.faults);
+    v.field("rx_frames", s.rx_frames);
+    v.field("rx_errors", s.rx_errors);
+    v.field("stale_setpoints", s.stale_setpoints);
+  }
+  constexpr bool valid() const { return true; }
+};
+
+struct Stats {
+  HEADKIT_MESSAGE(0x41, "stats", reply)
+  uint16_t loop_time_max_us = 0, loop_time_mean_us = 0, cpu_load_permille = 0;
+  uint32_t rx_frames = 0, rx_bad_crc = 0, rx_bad_stuffing = 0, rx_too_long = 0, rx_too_short = 0;
+  uint32_t duplicates = 0, naks_sent = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("loop_time_max_us", s.loop_time_max_us);
+    v.field("loop_time_mean_us", s.loop_time_mean_us);
+    v.field("cpu_load_permille", s.cpu_load_permille);
+    v.field("rx_frames", s.rx_frames);
+    v.field("rx_bad_crc", s.rx_bad_crc);
+    v.field("rx_bad_stuffing", s.rx_bad_stuffing);
+    v.field("rx_too_long", s.rx_too_long);
+    v.field("rx_too_short", s.rx_too_short);
+    v.field("duplicates", s.duplicates);
+    v.field("naks_sent", s.naks_sent);
+  }
+  constexpr bool valid() const { return cpu_load_permille <= 1000; }
+};
+
+struct FaultReport {
+  HEADKIT_MESSAGE(0x50, "fault_report", event)
+  uint8_t code = 0;
+  uint8_t axis = 0;
+  int32_t detail = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("code", s.code);
+    v.field("axis", s.axis);
+    v.field("detail", s.detail);
+  }
+  constexpr bool valid() const { return axis <= kAxes; }  // kAxes: not axis-specific
+};
+
+struct DebugText {
+  HEADKIT_MESSAGE(0x51, "debug_text", event)
+  Text<200> text;
+  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("text", s.text); }
+  constexpr bool valid() const { return true; }
+};
+
+#undef HEADKIT_MESSAGE
+
+template <class... M>
+struct MessageList {};
+using AllMessages = MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, Enable,
+                                Disable, EStop, TelemetryRequest, StatsRequest, Ack, Nak, Telemetry, Stats,
+                                FaultReport, DebugText>;
+
+template <class M>
+struct Tag {
+  using Message = M;
+};
+
+// Calls f(Tag<M>{}) for the message whose id this is; false if there is none.
+template <class F, class... M>
+constexpr bool dispatch_id(uint8_t id, F&& f, MessageList<M...>) {
+  bool found = false;
+  ((id == M::kId ? (f(Tag<M>{}), found = true) : false), ...);
+  return found;
+}
+template <class F>
+constexpr bool dispatch_id(uint8_t id, F&& f) {
+  return dispatch_id(id, static_cast<F&&>(f), AllMessages{});
+}
+
+template <class M>
+constexpr size_t payload_size() {
+  wire::Sizer s;
+  const M m{};
+  M::fields(m, s);
+  return s.size;
+}
+
+template <class M>
+size_t encode_payload(const M& m, uint8_t* out) {
+  wire::Writer w{out};
+  M::fields(m, w);
+  return w.at;
+}
+
+enum class DecodeError : uint8_t { none, wrong_length, out_of_range };
+
+template <class M>
+DecodeError decode_payload(const uint8_t* in, size_t size, M& m) {
+  if (size != payload_size<M>()) return DecodeError::wrong_length;
+  wire::Reader r{in};
+  M::fields(m, r);
+  return m.valid() ? DecodeError::none : DecodeError::out_of_range;
+}
+
+// The fingerprint of the whole schema: every message's id, name, class and fields in
+// order. Both ends compute it from this header; a host whose hash differs refuses to
+// enable motors.
+template <class... M>
+constexpr uint32_t schema_hash(MessageList<M...>) {
+  wire::Hasher h;
+  auto one = [&h](auto tag) {
+    using Msg = typename decltype(tag)::Message;
+    h.byte(Msg::kId);
+    h.name(Msg::kName);
+    h.byte(static_cast<uint8_t>(Msg::kTraffic));
+    const Msg m{};
+    Msg::fields(m, h);
+  };
+  (one(Tag<M>{}), ...);
+  return h.hash;
+}
+inline constexpr uint32_t kSchemaHash = schema_hash(AllMessages{});
+
+// Every message fits one frame.
+template <class... M>
+constexpr size_t largest_payload(MessageList<M...>) {
+  size_t n = 0;
+  ((n = payload_size<M>() > n ? payload_size<M>() : n), ...);
+  return n;
+}
+
+}  // namespace headkit::protocol
