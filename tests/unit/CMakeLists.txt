@@ -7,6 +7,7 @@ add_executable(headkit_host_tests
   test_gaze_jacobian.cpp
   test_head_geometry.cpp
   test_protocol_framing.cpp
+  test_protocol_link.cpp
   test_protocol_messages.cpp
   test_puma.cpp
   test_rigid.cpp

@@ -180,6 +180,8 @@ enum class NakReason : uint8_t {
   schema_mismatch = 5,
   not_enabled = 6,
   faulted = 7,
+  not_synced = 8,  // no session: the host must handshake (identify with the sync flag)
+  resend = 9,      // not a refusal: "a command is missing, send `sequence` again"
 };
 
 struct Nak {
@@ -194,7 +196,7 @@ struct Nak {
     v.field("reason", s.reason);
     v.field("detail", s.detail);
   }
-  constexpr bool valid() const { return reason >= 1 && reason <= 7; }
+  constexpr bool valid() const { return reason >= 1 && reason <= 9; }
 };
 
 struct Telemetry {
