@@ -14,3 +14,8 @@ endif()
 headkit_strict(headkit_protocol)
 
 install(DIRECTORY include/ DESTINATION include)
+
+add_library(headkit_protocol_freestanding_check OBJECT src/endpoint_check.cpp)
+target_link_libraries(headkit_protocol_freestanding_check PRIVATE headkit_protocol)
+target_compile_options(headkit_protocol_freestanding_check PRIVATE -ffreestanding -fno-exceptions -fno-rtti)
+headkit_strict(headkit_protocol_freestanding_check)

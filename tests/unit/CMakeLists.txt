@@ -6,6 +6,7 @@ add_executable(headkit_host_tests
   test_fixed_types.cpp
   test_gaze_jacobian.cpp
   test_head_geometry.cpp
+  test_protocol_endpoint.cpp
   test_protocol_framing.cpp
   test_protocol_link.cpp
   test_protocol_messages.cpp

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "headkit/protocol/firmware_endpoint.hpp"
 #include "headkit/protocol/frame.hpp"
 #include "headkit/protocol/messages.hpp"
 #include "headkit/protocol/reliability.hpp"
@@ -78,76 +79,41 @@ std::vector<uint8_t> frame_of(const M& m, uint16_t sequence, uint8_t flags = 0) 
 }
 
 struct Executed {
-  uint16_t sequence;
+  uint8_t message_id;
   std::vector<uint8_t> payload;
 };
 
-// The firmware side: runs commands in order exactly once, answers duplicates from cache.
-struct FirmwareSide {
-  FrameDecoder rx;
-  using Receiver = CommandReceiver<32, 8>;
-  Receiver commands;
-  SetpointFilter setpoints;
+// The firmware side: the portable FirmwareEndpoint with a handler that records what it ran.
+struct RecordingHandler {
   std::vector<Executed> executed;
-  uint16_t reply_sequence = 0, telemetry_sequence = 0;
   uint32_t setpoints_applied = 0;
+  uint16_t current_sequence = 0;
+  void identify(Identify& id) { id.receive_window = 8; }
+  void stats(Stats&) {}
+  void setpoint(const AxisTargets&, uint32_t) { ++setpoints_applied; }
+  void setpoint(const FixationTarget&, uint32_t) { ++setpoints_applied; }
+  template <class M>
+  NakReason command(const M& m) {
+    uint8_t bytes[kMaxPayloadSize];
+    const size_t n = encode_payload(m, bytes);
+    executed.push_back({M::kId, std::vector<uint8_t>(bytes, bytes + n)});
+    return NakReason{};
+  }
+};
 
+struct FirmwareSide {
+  struct Tx {
+    Pipe* to_host = nullptr;
+    uint64_t now = 0;
+    void operator()(const uint8_t* wire, size_t n) { to_host->send(now, std::vector<uint8_t>(wire, wire + n)); }
+  };
+  RecordingHandler handler;
+  Tx tx;
+  FirmwareEndpoint<RecordingHandler, Tx> endpoint{handler, tx};
   void on_byte(uint8_t b, Pipe& to_host, uint64_t now) {
-    if (!rx.push(b)) return;
-    const FrameHeader& h = rx.header();
-    if (h.message_id == AxisTargets::kId) {
-      AxisTargets t;
-      if (decode_payload(rx.payload(), rx.payload_size(), t) == DecodeError::none && setpoints.accept(h.sequence)) {
-        ++setpoints_applied;
-      }
-      return;
-    }
-    bool is_command = false;
-    dispatch_id(h.message_id, [&](auto tag) { is_command = decltype(tag)::Message::kTraffic == Traffic::command; });
-    if (!is_command) return;
-    auto ask_for_gap = [&] {
-      Nak gap;
-      gap.sequence = commands.expected();
-      gap.reason = static_cast<uint8_t>(NakReason::resend);
-      to_host.send(now, frame_of(gap, reply_sequence++));
-    };
-    auto execute = [&](uint16_t sequence, uint8_t message_id, const uint8_t* payload, size_t size) {
-      Ack ack;
-      ack.sequence = sequence;
-      ack.message_id = message_id;
-      uint8_t reply[16];
-      const size_t n = encode_payload(ack, reply);
-      executed.push_back({sequence, std::vector<uint8_t>(payload, payload + size)});
-      commands.record_reply(sequence, Ack::kId, reply, n);
-      to_host.send(now, frame_of(ack, reply_sequence++));
-    };
-    switch (commands.classify(h.sequence, h.flags)) {
-      case Receiver::Verdict::execute:
-        execute(h.sequence, h.message_id, rx.payload(), rx.payload_size());
-        // Commands held behind the gap this one filled run now, in order.
-        while (const auto* held = commands.next_held()) {
-          execute(held->sequence, held->message_id, held->payload, held->size);
-        }
-        if (commands.behind()) ask_for_gap();
-        break;
-      case Receiver::Verdict::held:
-        commands.hold(h.sequence, h.message_id, rx.payload(), rx.payload_size());
-        ask_for_gap();
-        break;
-      case Receiver::Verdict::out_of_order:
-        ask_for_gap();
-        break;
-      case Receiver::Verdict::duplicate: {
-        const auto* r = commands.cached(h.sequence);
-        uint8_t wire[kMaxWireSize];
-        const size_t w = encode_frame({kProtocolVersion, r->message_id, reply_sequence++, 0, 0}, r->payload, r->size,
-                                      wire, sizeof wire);
-        to_host.send(now, std::vector<uint8_t>(wire, wire + w));
-        break;
-      }
-      default:
-        break;
-    }
+    tx.to_host = &to_host;
+    tx.now = now;
+    endpoint.on_byte(b, static_cast<uint32_t>(now));
   }
 };
 
@@ -179,8 +145,12 @@ Result run_link(Faults faults, int commands, uint64_t seed) {
     ++done;
   };
   // The handshake: one synced identify request, alone, before the rest.
-  const int32_t first = sender.queue(IdentifyRequest::kId, nullptr, 0, true);
-  sent[static_cast<uint16_t>(first)] = {};
+  IdentifyRequest hello;
+  hello.host_schema_hash = kSchemaHash;
+  uint8_t hello_bytes[8];
+  const size_t hello_size = encode_payload(hello, hello_bytes);
+  const int32_t first = sender.queue(IdentifyRequest::kId, hello_bytes, hello_size, true);
+  sent[static_cast<uint16_t>(first)] = std::vector<uint8_t>(hello_bytes, hello_bytes + hello_size);
   order.push_back(static_cast<uint16_t>(first));
   bool handshaken = false;
   uint64_t start_us = 0;
@@ -220,7 +190,7 @@ Result run_link(Faults faults, int commands, uint64_t seed) {
       if (host_rx.header().message_id == Nak::kId) {
         Nak nak;
         ASSERT_EQ(decode_payload(host_rx.payload(), host_rx.payload_size(), nak), DecodeError::none);
-        ASSERT_EQ(nak.reason, static_cast<uint8_t>(NakReason::resend));
+        ASSERT_EQ(nak.reason, static_cast<uint8_t>(NakReason::resend)) << "a command was refused";
         sender.on_resend_request(nak.sequence, now);
         return;
       }
@@ -236,25 +206,26 @@ Result run_link(Faults faults, int commands, uint64_t seed) {
       retransmissions_before = sender.retransmissions();
     }
   }
-  EXPECT_EQ(done, commands + 1) << "not every command completed in " << now / 1000 << " ms; receiver expects "
-                                << fw.commands.expected() << ", executed " << fw.executed.size() << ", last executed "
-                                << (fw.executed.empty() ? -1 : fw.executed.back().sequence) << ", queued " << queued;
+  EXPECT_EQ(done, commands + 1) << "not every command completed in " << now / 1000 << " ms; executed "
+                                << fw.handler.executed.size() << ", queued " << queued;
 
   for (size_t i = 0; i < sender.window(); ++i) {
     const auto& slot = sender.slots()[i];
     if (slot.used) {
-      ADD_FAILURE() << "still in flight: sequence " << slot.sequence << " tries " << slot.tries << " cached reply "
-                    << (fw.commands.cached(slot.sequence) != nullptr);
+      ADD_FAILURE() << "still in flight: sequence " << slot.sequence << " tries " << slot.tries;
     }
   }
   // Exactly once, in order, unaltered.
-  EXPECT_EQ(fw.executed.size(), order.size());
-  for (size_t i = 0; i < std::min(fw.executed.size(), order.size()); ++i) {
-    EXPECT_EQ(fw.executed[i].sequence, order[i]) << i;
-    EXPECT_EQ(fw.executed[i].payload, sent[order[i]]) << "command " << i << " executed with other bytes";
+  const auto& executed = fw.handler.executed;
+  // (The identify request is the endpoint's own; the handler saw the rest.)
+  EXPECT_EQ(executed.size() + 1, order.size());
+  for (size_t i = 0; i < std::min(executed.size(), order.size() - 1); ++i) {
+    EXPECT_EQ(executed[i].message_id, SetGains::kId) << i;
+    EXPECT_EQ(executed[i].payload, sent[order[i + 1]]) << "command " << i << " executed with other bytes";
   }
-  EXPECT_GT(fw.setpoints_applied, 0u);
-  const FrameCounters& c = fw.rx.counters();
+  EXPECT_TRUE(fw.endpoint.host_schema_matches());
+  EXPECT_GT(fw.handler.setpoints_applied, 0u);
+  const FrameCounters& c = fw.endpoint.rx_counters();
   return {commands / (static_cast<double>(now - start_us) / 1e6), sender.retransmissions() - retransmissions_before,
           c.bad_crc + c.bad_stuffing + c.too_long + c.too_short + c.bad_version, (now - start_us) / 1000};
 }

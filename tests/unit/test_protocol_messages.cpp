@@ -128,7 +128,7 @@ TEST(ProtocolMessages, IdsDispatchAndUnknownIdsAreReported) {
       EXPECT_LE(size, kMaxPayloadSize);
     }
   }
-  EXPECT_EQ(seen.size(), 17u);
+  EXPECT_EQ(seen.size(), 19u);
   EXPECT_TRUE(seen.count(AxisTargets::kId));
   EXPECT_FALSE(seen.count(0x00));
 }
@@ -167,7 +167,8 @@ TEST(ProtocolMessages, TheSchemaHashNoticesAChangedField) {
 }
 
 TEST(ProtocolMessages, PayloadSizesAreThoseOfTheFields) {
-  EXPECT_EQ(payload_size<IdentifyRequest>(), 0u);
+  EXPECT_EQ(payload_size<StatsRequest>(), 0u);
+  EXPECT_EQ(payload_size<IdentifyRequest>(), 4u);
   EXPECT_EQ(payload_size<AxisTargets>(), 3u * 4 + 3 * 4 + 1 + 4);
   EXPECT_EQ(payload_size<Telemetry>(), 3u * 4 * 3 + 3 * 2 + 3 + 4 * 4);
   EXPECT_EQ(payload_size<DebugText>(), 200u);

@@ -28,9 +28,12 @@ enum class Traffic : uint8_t {
   static constexpr const char* kName = NAME;               \
   static constexpr Traffic kTraffic = Traffic::TRAFFIC;
 
+// The host's first command (sent with the sync flag): starts a session and tells the
+// firmware the host's schema, so a mismatched host can never enable the motors.
 struct IdentifyRequest {
   HEADKIT_MESSAGE(0x01, "identify_request", command)
-  template <class S, class V> static constexpr void fields(S&, V&) {}
+  uint32_t host_schema_hash = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("host_schema_hash", s.host_schema_hash); }
   constexpr bool valid() const { return true; }
 };
 
@@ -255,6 +258,27 @@ struct FaultReport {
   constexpr bool valid() const { return axis <= kAxes; }  // kAxes: not axis-specific
 };
 
+// Each message's own hash, so a host can say which messages differ from the firmware's.
+struct SchemaRequest {
+  HEADKIT_MESSAGE(0x28, "schema_request", command)
+  template <class S, class V> static constexpr void fields(S&, V&) {}
+  constexpr bool valid() const { return true; }
+};
+
+inline constexpr int kMaxSchemaEntries = 32;
+struct SchemaReport {
+  HEADKIT_MESSAGE(0x42, "schema_report", reply)
+  uint8_t count = 0;
+  uint8_t ids[kMaxSchemaEntries] = {};
+  uint32_t hashes[kMaxSchemaEntries] = {};
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("count", s.count);
+    v.field("ids", s.ids);
+    v.field("hashes", s.hashes);
+  }
+  constexpr bool valid() const { return count <= kMaxSchemaEntries; }
+};
+
 struct DebugText {
   HEADKIT_MESSAGE(0x51, "debug_text", event)
   Text<200> text;
@@ -267,8 +291,8 @@ struct DebugText {
 template <class... M>
 struct MessageList {};
 using AllMessages = MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, Enable,
-                                Disable, EStop, TelemetryRequest, StatsRequest, Ack, Nak, Telemetry, Stats,
-                                FaultReport, DebugText>;
+                                Disable, EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ack, Nak, Telemetry,
+                                Stats, SchemaReport, FaultReport, DebugText>;
 
 template <class M>
 struct Tag {
@@ -330,6 +354,20 @@ constexpr uint32_t schema_hash(MessageList<M...>) {
   return h.hash;
 }
 inline constexpr uint32_t kSchemaHash = schema_hash(AllMessages{});
+
+// One message's hash (the same fold, over that message alone).
+template <class M>
+constexpr uint32_t message_hash() {
+  return schema_hash(MessageList<M>{});
+}
+
+// This schema's per-message table, as the firmware reports it.
+template <class... M>
+constexpr SchemaReport schema_report(MessageList<M...>) {
+  SchemaReport r;
+  ((r.ids[r.count] = M::kId, r.hashes[r.count] = message_hash<M>(), ++r.count), ...);
+  return r;
+}
 
 // Every message fits one frame.
 template <class... M>

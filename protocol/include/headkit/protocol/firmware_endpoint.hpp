@@ -1,0 +1,215 @@
+// The firmware's end of the link, portable: bytes in, frames out. It runs every command
+// exactly once and in order (CommandReceiver), answers each with an ack or a specific nak,
+// applies the newest setpoint only (SetpointFilter), refuses to enable motors for a host
+// whose schema differs, and counts everything for the stats. The firmware core supplies a
+// Handler and a transmit function; nothing here allocates.
+//
+// Handler interface (static, so no virtual calls in the control loop):
+//   void identify(Identify&)                      fill in the board's identity
+//   NakReason command(const M&)                   for each command M; 0 = executed
+//   void setpoint(const AxisTargets&, uint32_t rx_time_us)   and FixationTarget
+//   void stats(Stats&)                             loop time and load
+#pragma once
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "headkit/protocol/frame.hpp"
+#include "headkit/protocol/messages.hpp"
+#include "headkit/protocol/reliability.hpp"
+
+namespace headkit::protocol {
+
+template <class Handler, class Transmit>
+class FirmwareEndpoint {
+ public:
+  FirmwareEndpoint(Handler& handler, Transmit& transmit) : handler_(handler), transmit_(transmit) {}
+
+  // Feed every received byte; `now_us` is the MCU clock, stamped on what goes out.
+  void on_byte(uint8_t byte, uint32_t now_us) {
+    now_us_ = now_us;
+    if (rx_.push(byte)) on_frame();
+  }
+
+  // Sends a telemetry or event message (its own sequence space each).
+  template <class M>
+  void send(const M& m) {
+    uint16_t& seq = M::kTraffic == Traffic::telemetry ? telemetry_sequence_ : event_sequence_;
+    emit(m, seq++);
+  }
+
+  bool host_schema_matches() const { return host_schema_ok_; }
+  const FrameCounters& rx_counters() const { return rx_.counters(); }
+  uint32_t stale_setpoints() const { return axis_setpoints_.stale() + fixation_setpoints_.stale(); }
+  uint32_t duplicates() const { return commands_.duplicates(); }
+  uint32_t naks_sent() const { return naks_sent_; }
+
+ private:
+  using Receiver = CommandReceiver<32, 8>;
+
+  template <class M>
+  void emit(const M& m, uint16_t sequence) {
+    uint8_t payload[kMaxPayloadSize], wire[kMaxWireSize];
+    const size_t n = encode_payload(m, payload);
+    const size_t w = encode_frame({kProtocolVersion, M::kId, sequence, 0, now_us_}, payload, n, wire, sizeof wire);
+    transmit_(wire, w);
+  }
+
+  void reply_ack(uint16_t sequence, uint8_t id) {
+    Ack a;
+    a.sequence = sequence;
+    a.message_id = id;
+    uint8_t p[16];
+    const size_t n = encode_payload(a, p);
+    commands_.record_reply(sequence, Ack::kId, p, n);
+    emit(a, reply_sequence_++);
+  }
+
+  void reply_nak(uint16_t sequence, uint8_t id, NakReason reason, int32_t detail, bool record) {
+    Nak k;
+    k.sequence = sequence;
+    k.message_id = id;
+    k.reason = static_cast<uint8_t>(reason);
+    k.detail = detail;
+    if (record) {
+      uint8_t p[16];
+      const size_t n = encode_payload(k, p);
+      commands_.record_reply(sequence, Nak::kId, p, n);
+    }
+    if (reason != NakReason::resend) ++naks_sent_;
+    emit(k, reply_sequence_++);
+  }
+
+  // Decodes and runs one command; records and sends its reply.
+  void run_command(uint16_t sequence, uint8_t id, const uint8_t* payload, size_t size) {
+    NakReason reason{};
+    int32_t detail = 0;
+    dispatch_id(id, [&](auto tag) {
+      using M = typename decltype(tag)::Message;
+      if constexpr (M::kTraffic == Traffic::command) {
+        M m;
+        const DecodeError e = decode_payload(payload, size, m);
+        if (e == DecodeError::wrong_length) {
+          reason = NakReason::wrong_length;
+          detail = static_cast<int32_t>(size);
+        } else if (e == DecodeError::out_of_range) {
+          reason = NakReason::out_of_range;
+        } else {
+          reason = execute(m);
+        }
+      }
+    });
+    if (reason == NakReason{}) {
+      reply_ack(sequence, id);
+    } else {
+      reply_nak(sequence, id, reason, detail, true);
+    }
+  }
+
+  NakReason execute(const IdentifyRequest& r) {
+    host_schema_ok_ = r.host_schema_hash == kSchemaHash;
+    Identify id;
+    handler_.identify(id);
+    id.protocol_version = kProtocolVersion;
+    id.schema_hash = kSchemaHash;
+    emit(id, reply_sequence_++);
+    return NakReason{};
+  }
+  NakReason execute(const SchemaRequest&) {
+    emit(schema_report(AllMessages{}), reply_sequence_++);
+    return NakReason{};
+  }
+  NakReason execute(const StatsRequest&) {
+    Stats st;
+    handler_.stats(st);
+    const FrameCounters& c = rx_.counters();
+    st.rx_frames = c.frames;
+    st.rx_bad_crc = c.bad_crc;
+    st.rx_bad_stuffing = c.bad_stuffing;
+    st.rx_too_long = c.too_long;
+    st.rx_too_short = c.too_short;
+    st.duplicates = commands_.duplicates();
+    st.naks_sent = naks_sent_;
+    emit(st, reply_sequence_++);
+    return NakReason{};
+  }
+  NakReason execute(const Enable& e) {
+    if (!host_schema_ok_) return NakReason::schema_mismatch;  // motors stay off
+    return handler_.command(e);
+  }
+  template <class M>
+  NakReason execute(const M& m) {
+    return handler_.command(m);
+  }
+
+  void on_frame() {
+    const FrameHeader& h = rx_.header();
+    Traffic traffic{};
+    const bool known = dispatch_id(h.message_id, [&](auto tag) { traffic = decltype(tag)::Message::kTraffic; });
+    if (!known) {
+      reply_nak(h.sequence, h.message_id, NakReason::unknown_message, h.message_id, false);
+      return;
+    }
+    if (traffic == Traffic::setpoint) {
+      on_setpoint(h);
+      return;
+    }
+    if (traffic != Traffic::command) return;  // replies and telemetry are the firmware's to send
+    switch (commands_.classify(h.sequence, h.flags)) {
+      case Receiver::Verdict::execute:
+        run_command(h.sequence, h.message_id, rx_.payload(), rx_.payload_size());
+        while (const auto* held = commands_.next_held()) {
+          run_command(held->sequence, held->message_id, held->payload, held->size);
+        }
+        if (commands_.behind()) reply_nak(commands_.expected(), 0, NakReason::resend, 0, false);
+        break;
+      case Receiver::Verdict::held:
+        commands_.hold(h.sequence, h.message_id, rx_.payload(), rx_.payload_size());
+        reply_nak(commands_.expected(), 0, NakReason::resend, 0, false);
+        break;
+      case Receiver::Verdict::out_of_order:
+        reply_nak(commands_.expected(), 0, NakReason::resend, 0, false);
+        break;
+      case Receiver::Verdict::duplicate: {
+        const auto* r = commands_.cached(h.sequence);
+        uint8_t wire[kMaxWireSize];
+        const size_t w = encode_frame({kProtocolVersion, r->message_id, reply_sequence_++, 0, now_us_}, r->payload,
+                                      r->size, wire, sizeof wire);
+        transmit_(wire, w);
+        break;
+      }
+      case Receiver::Verdict::unsynced:
+        reply_nak(h.sequence, h.message_id, NakReason::not_synced, 0, false);
+        break;
+      case Receiver::Verdict::too_old:
+        break;
+    }
+  }
+
+  void on_setpoint(const FrameHeader& h) {
+    if (h.message_id == AxisTargets::kId) {
+      AxisTargets t;
+      if (decode_payload(rx_.payload(), rx_.payload_size(), t) == DecodeError::none && axis_setpoints_.accept(h.sequence)) {
+        handler_.setpoint(t, now_us_);
+      }
+    } else if (h.message_id == FixationTarget::kId) {
+      FixationTarget t;
+      if (decode_payload(rx_.payload(), rx_.payload_size(), t) == DecodeError::none &&
+          fixation_setpoints_.accept(h.sequence)) {
+        handler_.setpoint(t, now_us_);
+      }
+    }
+  }
+
+  Handler& handler_;
+  Transmit& transmit_;
+  FrameDecoder rx_;
+  Receiver commands_;
+  SetpointFilter axis_setpoints_, fixation_setpoints_;
+  bool host_schema_ok_ = false;
+  uint32_t now_us_ = 0;
+  uint16_t reply_sequence_ = 0, telemetry_sequence_ = 0, event_sequence_ = 0;
+  uint32_t naks_sent_ = 0;
+};
+
+}  // namespace headkit::protocol
