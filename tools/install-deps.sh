@@ -11,6 +11,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev         # the CLI's argument parsing and JSON
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   qemu-system-arm                         # runs the Cortex-M4 images (golden vectors, costs)
+  clang libclang-rt-14-dev                # libFuzzer (with ASan + UBSan) for the protocol fuzz target
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M builds
 )
 if [[ "${1:-}" == "--bench" ]]; then packages+=(libopencv-calib3d-dev); fi

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: install what is missing, then
 #   1. Release build, every GoogleTest suite, CLI contract, compile-fail and package tests;
-#   2. the same suite again built with AddressSanitizer + UndefinedBehaviorSanitizer;
+#   2. the same suite again built with AddressSanitizer + UndefinedBehaviorSanitizer, and the
+#      protocol's libFuzzer target for a bounded minute;
 #   3. the freestanding parts (shared/) cross-built for Cortex-M4, M3 and M0+, and the
 #      Cortex-M4 cost image run under QEMU (tools/m4-cost.sh prints its figures).
 # Exits non-zero on the first failure.
@@ -19,6 +20,9 @@ echo "== ASan + UBSan build and tests"
 cmake --preset asan >/dev/null
 cmake --build --preset asan -j"$jobs" >/dev/null
 ctest --preset asan -j"$jobs"
+
+echo "== protocol fuzzing (libFuzzer + ASan + UBSan, 60 s over the committed corpus)"
+bash tests/fuzz/run_fuzz.sh "$PWD" build/fuzz 60
 
 echo "== Cortex-M cross builds of the freestanding code"
 for cpu in cortex-m4 cortex-m3 cortex-m0plus; do
