@@ -13,6 +13,10 @@ void put_u16(uint8_t* p, uint16_t v) {
 void put_u32(uint8_t* p, uint32_t v) {
   for (int i = 0; i < 4; ++i) p[i] = static_cast<uint8_t>(v >> (8 * i));
 }
+void put_u24(uint8_t* p, uint32_t v) {
+  for (int i = 0; i < 3; ++i) p[i] = static_cast<uint8_t>(v >> (8 * i));
+}
+uint32_t get_u24(const uint8_t* p) { return uint32_t{p[0]} | (uint32_t{p[1]} << 8) | (uint32_t{p[2]} << 16); }
 uint16_t get_u16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
 uint32_t get_u32(const uint8_t* p) {
   return uint32_t{p[0]} | (uint32_t{p[1]} << 8) | (uint32_t{p[2]} << 16) | (uint32_t{p[3]} << 24);
@@ -24,11 +28,10 @@ size_t encode_frame(const FrameHeader& h, const uint8_t* payload, size_t payload
                     size_t capacity) {
   if (payload_size > kMaxPayloadSize) return 0;
   uint8_t raw[kMaxFrameSize];
-  raw[0] = h.version;
+  raw[0] = static_cast<uint8_t>((h.version << 4) | (h.flags & 0x0F));
   raw[1] = h.message_id;
   put_u16(raw + 2, h.sequence);
-  raw[4] = h.flags;
-  put_u32(raw + 5, h.time_us);
+  put_u24(raw + 4, h.time_us & kTimeMask);
   for (size_t i = 0; i < payload_size; ++i) raw[kHeaderSize + i] = payload[i];
   const size_t body = kHeaderSize + payload_size;
   put_u32(raw + body, crc32c(raw, body));
@@ -67,11 +70,12 @@ bool FrameDecoder::finish_frame() {
     reject(FrameError::bad_crc);
     return false;
   }
-  if (decoded_[0] != kProtocolVersion) {
+  const uint8_t version = static_cast<uint8_t>(decoded_[0] >> 4);
+  if (version != kProtocolVersion) {
     reject(FrameError::bad_version);
     return false;
   }
-  header_ = {decoded_[0], decoded_[1], get_u16(decoded_ + 2), decoded_[4], get_u32(decoded_ + 5)};
+  header_ = {version, decoded_[1], get_u16(decoded_ + 2), static_cast<uint8_t>(decoded_[0] & 0x0F), get_u24(decoded_ + 4)};
   payload_size_ = body - kHeaderSize;
   last_error_ = FrameError::none;
   ++counters_.frames;

@@ -21,3 +21,7 @@ if(OpenCV_FOUND)
   message(STATUS "headkit: benchmarks compare against OpenCV (${HEADKIT_OPENCV_CALIB3D})")
 endif()
 headkit_strict(headkit_bench_host)
+
+add_executable(headkit_bench_protocol bench_protocol.cpp)
+target_link_libraries(headkit_bench_protocol PRIVATE headkit::protocol benchmark::benchmark)
+headkit_strict(headkit_bench_protocol)

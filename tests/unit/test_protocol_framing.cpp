@@ -110,7 +110,7 @@ TEST(Frame, RoundTripsEveryPayloadSizeWithSixBytesOfFraming) {
     ASSERT_EQ(d.header().message_id, h.message_id);
     ASSERT_EQ(d.header().sequence, h.sequence);
     ASSERT_EQ(d.header().flags, h.flags);
-    ASSERT_EQ(d.header().time_us, h.time_us);
+    ASSERT_EQ(d.header().time_us, h.time_us & kTimeMask);  // 24 bits on the wire
   }
   EXPECT_EQ(kFramingOverhead, 6u);
   std::vector<uint8_t> too_big(kMaxPayloadSize + 1);

@@ -1,9 +1,11 @@
 // One frame on the wire:
-//   COBS( header(9) | payload(0..241) | CRC-32C(4) ) 0x00
-// header: version u8, message id u8, sequence u16, flags u8, sender time_us u32, all
-// little-endian. The CRC covers header and payload. A frame is at most 254 bytes before
-// stuffing, so COBS adds exactly one byte: 6 bytes of framing (stuffing, delimiter, CRC)
-// on top of the 9-byte header. Freestanding, no allocation.
+//   COBS( header(7) | payload(0..243) | CRC-32C(4) ) 0x00
+// header: version (high nibble) and flags (low nibble) in one byte, message id u8,
+// sequence u16, the sender's clock in microseconds u24 (wraps every 16.8 s; the host
+// unwraps it), little-endian. The CRC covers header and payload. A frame is at most 254
+// bytes before stuffing, so COBS adds exactly one byte: 6 bytes of framing (stuffing,
+// delimiter, CRC) on top of the 7-byte header, which keeps three axes of telemetry at
+// 1 kHz under half of a 921600-baud link. Freestanding, no allocation.
 #pragma once
 
 #include <stddef.h>
@@ -12,20 +14,21 @@
 namespace headkit::protocol {
 
 inline constexpr uint8_t kProtocolVersion = 1;
-inline constexpr size_t kHeaderSize = 9;
+inline constexpr size_t kHeaderSize = 7;
 inline constexpr size_t kCrcSize = 4;
 inline constexpr size_t kMaxFrameSize = 254;  // header + payload + CRC, before stuffing
-inline constexpr size_t kMaxPayloadSize = kMaxFrameSize - kHeaderSize - kCrcSize;  // 241
+inline constexpr size_t kMaxPayloadSize = kMaxFrameSize - kHeaderSize - kCrcSize;  // 243
 inline constexpr size_t kMaxWireSize = kMaxFrameSize + 2;  // + COBS code byte + delimiter
 inline constexpr size_t kFramingOverhead = 1 + 1 + kCrcSize;
 
 struct FrameHeader {
-  uint8_t version = kProtocolVersion;
+  uint8_t version = kProtocolVersion;  // 4 bits on the wire
   uint8_t message_id = 0;
   uint16_t sequence = 0;
-  uint8_t flags = 0;
-  uint32_t time_us = 0;
+  uint8_t flags = 0;     // 4 bits on the wire
+  uint32_t time_us = 0;  // 24 bits on the wire
 };
+inline constexpr uint32_t kTimeMask = 0xFFFFFFu;
 
 // Header and payload to wire bytes, delimiter included. Returns the byte count, or 0 if
 // the payload is longer than kMaxPayloadSize or `capacity` is short.

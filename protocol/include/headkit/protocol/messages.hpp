@@ -202,27 +202,35 @@ struct Nak {
   constexpr bool valid() const { return reason >= 1 && reason <= 9; }
 };
 
+// Three axes at up to 1 kHz, so it is packed to 33 bytes: per axis the position, the
+// following error (target - position), the velocity, the effort and the state; then the
+// fault flags and the receive errors since the previous telemetry frame.
 struct Telemetry {
   HEADKIT_MESSAGE(0x40, "telemetry", telemetry)
-  int32_t position[kAxes] = {};
-  int32_t velocity[kAxes] = {};
-  int32_t target[kAxes] = {};
-  int16_t effort[kAxes] = {};  // per mille of the output limit
-  uint8_t state[kAxes] = {};
-  uint32_t faults = 0;
-  uint32_t rx_frames = 0, rx_errors = 0, stale_setpoints = 0;
+  static constexpr int32_t kFollowingErrorStepsPerUnit = 1 << 12;  // one unit: 2^-20 turn
+  static constexpr int32_t kVelocityStepsPerSecondPerUnit = 1 << 20;  // one unit: 2^-12 turn/s
+  int32_t position[kAxes] = {};         // binary-angle steps
+  int16_t following_error[kAxes] = {};  // 2^-20 turn (0.00034 deg), saturating
+  int16_t velocity[kAxes] = {};         // 2^-12 turn/s (0.088 deg/s), saturating
+  int8_t effort[kAxes] = {};            // percent of the output limit
+  uint8_t state[kAxes] = {};            // AxisState of the firmware
+  uint16_t faults = 0;
+  uint8_t rx_errors = 0;                // since the previous telemetry, saturating
   template <class S, class V> static constexpr void fields(S& s, V& v) {
     v.field("position", s.position);
+    v.field("following_error", s.following_error);
     v.field("velocity", s.velocity);
-    v.field("target", s.target);
     v.field("effort", s.effort);
     v.field("state", s.state);
     v.field("faults", s.faults);
-    v.field("rx_frames", s.rx_frames);
     v.field("rx_errors", s.rx_errors);
-    v.field("stale_setpoints", s.stale_setpoints);
   }
-  constexpr bool valid() const { return true; }
+  constexpr bool valid() const {
+    for (int a = 0; a < kAxes; ++a) {
+      if (effort[a] < -100 || effort[a] > 100) return false;
+    }
+    return true;
+  }
 };
 
 struct Stats {
