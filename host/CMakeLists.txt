@@ -3,6 +3,7 @@
 add_library(headkit_host
   src/aiming.cpp
   src/camera.cpp
+  src/device/clock_sync.cpp
   src/fixed_point.cpp
   src/gaze_jacobian.cpp
   src/head_geometry.cpp

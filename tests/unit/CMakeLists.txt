@@ -2,6 +2,7 @@
 add_executable(headkit_host_tests
   test_aiming.cpp
   test_camera.cpp
+  test_clock_sync.cpp
   test_fixed_point_bridge.cpp
   test_fixed_types.cpp
   test_gaze_jacobian.cpp

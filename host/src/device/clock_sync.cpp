@@ -1,0 +1,71 @@
+#include "headkit/device/clock_sync.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace headkit::device {
+namespace {
+constexpr int64_t kWrap = int64_t{1} << 24;
+}
+
+int64_t ClockSync::unwrap(uint32_t stamp_24) {
+  const int64_t stamp = stamp_24 & (kWrap - 1);
+  if (!has_last_) {
+    has_last_ = true;
+    last_mcu_us_ = stamp;
+    return stamp;
+  }
+  // The step since the last stamp, taken the short way round the 24-bit circle.
+  int64_t step = (stamp - last_mcu_us_) % kWrap;
+  if (step < 0) step += kWrap;
+  if (step >= kWrap / 2) step -= kWrap;
+  last_mcu_us_ += step;
+  return last_mcu_us_;
+}
+
+void ClockSync::add(int64_t host_sent_us, uint32_t mcu_stamp_24, int64_t host_received_us) {
+  const int64_t mcu = unwrap(mcu_stamp_24);
+  const double rtt = static_cast<double>(host_received_us - host_sent_us);
+  if (rtt < 0) return;
+  samples_.push_back({0.5 * static_cast<double>(host_sent_us + host_received_us), static_cast<double>(mcu), rtt});
+  while (samples_.size() > window_) samples_.pop_front();
+  fit();
+}
+
+void ClockSync::fit() {
+  min_rtt_us_ = samples_.front().rtt_us;
+  for (const Sample& s : samples_) min_rtt_us_ = std::min(min_rtt_us_, s.rtt_us);
+  // Least squares over the exchanges whose round trip was near the minimum, centred on
+  // their means for conditioning.
+  double n = 0, mh = 0, mm = 0;
+  for (const Sample& s : samples_) {
+    if (s.rtt_us > min_rtt_us_ + margin_us_) continue;
+    n += 1;
+    mh += s.host_mid_us;
+    mm += s.mcu_us;
+  }
+  mh /= n;
+  mm /= n;
+  double shh = 0, shm = 0;
+  for (const Sample& s : samples_) {
+    if (s.rtt_us > min_rtt_us_ + margin_us_) continue;
+    shh += (s.host_mid_us - mh) * (s.host_mid_us - mh);
+    shm += (s.host_mid_us - mh) * (s.mcu_us - mm);
+  }
+  // One sample (or a span too short to see drift): rate 1, offset from the mean.
+  rate_ = (n >= 2 && shh > 1e6) ? shm / shh : 1.0;
+  offset_ = mm - rate_ * mh;
+  fitted_ = true;
+}
+
+double ClockSync::host_time_of_stamp(uint32_t stamp_24, int64_t host_now_us) const {
+  // The unwrapped MCU time nearest to what the MCU clock reads now.
+  const double mcu_now = mcu_at(host_now_us);
+  const double base = std::floor(mcu_now / static_cast<double>(kWrap)) * static_cast<double>(kWrap);
+  double candidate = base + static_cast<double>(stamp_24 & (kWrap - 1));
+  if (candidate - mcu_now > kWrap / 2) candidate -= kWrap;
+  if (mcu_now - candidate > kWrap / 2) candidate += kWrap;
+  return host_at(candidate);
+}
+
+}  // namespace headkit::device

@@ -1,0 +1,44 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "headkit/device/clock_sync.hpp"
+
+namespace headkit::device {
+namespace {
+
+TEST(ClockSync, TracksOffsetAndDriftThroughWrapsAndSlowReplies) {
+  // MCU clock: 12.345 s ahead, 80 ppm fast; links delay 150-250 us each way, and one in
+  // five exchanges is held up by up to 5 ms (a busy link).
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> delay(150, 250), busy(0, 5000);
+  auto mcu_clock = [](double host_us) { return 12'345'000.0 + host_us * (1.0 + 80e-6); };
+  ClockSync sync;
+  double worst_us = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double sent = i * 20'000.0;  // an exchange every 20 ms: 40 s, two 24-bit wraps
+    const double out = delay(rng) + (rng() % 5 == 0 ? busy(rng) : 0);
+    const double back = delay(rng) + (rng() % 5 == 0 ? busy(rng) : 0);
+    const double stamp_at = sent + out;
+    const uint32_t stamp = static_cast<uint32_t>(static_cast<int64_t>(mcu_clock(stamp_at))) & 0xFFFFFFu;
+    sync.add(static_cast<int64_t>(sent), stamp, static_cast<int64_t>(sent + out + back));
+    if (i > 100) {
+      // Any moment in the window: the MCU time the fit predicts, modulo the 24 bits.
+      const double t = sent + 7000;
+      const double predicted = sync.mcu_at(static_cast<int64_t>(t));
+      const double truth = mcu_clock(t);
+      const double err = std::remainder(predicted - truth, 16777216.0);
+      worst_us = std::max(worst_us, std::abs(err));
+      // A telemetry stamp maps back to the host time it was taken at.
+      const uint32_t tele = static_cast<uint32_t>(static_cast<int64_t>(truth)) & 0xFFFFFFu;
+      ASSERT_NEAR(sync.host_time_of_stamp(tele, static_cast<int64_t>(t + 300)), t, 120) << i;
+    }
+  }
+  // Within the one-way delay asymmetry of the best exchanges (the +-50 us of 150-250).
+  EXPECT_LT(worst_us, 60);
+  EXPECT_NEAR(sync.rate(), 1.0 + 80e-6, 5e-6);
+  EXPECT_LT(sync.min_rtt_us(), 350);
+}
+
+}  // namespace
+}  // namespace headkit::device
