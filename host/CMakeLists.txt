@@ -4,6 +4,9 @@ add_library(headkit_host
   src/aiming.cpp
   src/camera.cpp
   src/device/clock_sync.cpp
+  src/device/session.cpp
+  src/device/transport_serialport.cpp
+  src/device/transport_termios.cpp
   src/fixed_point.cpp
   src/gaze_jacobian.cpp
   src/head_geometry.cpp
@@ -18,7 +21,11 @@ set_target_properties(headkit_host PROPERTIES EXPORT_NAME host OUTPUT_NAME headk
 target_include_directories(headkit_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(headkit_host PUBLIC Eigen3::Eigen headkit_shared)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+find_package(Threads REQUIRED)
+target_link_libraries(headkit_host PUBLIC Eigen3::Eigen headkit_shared headkit_protocol Threads::Threads
+                      PRIVATE PkgConfig::LIBSERIALPORT)
 target_compile_features(headkit_host PUBLIC cxx_std_17)
 headkit_strict(headkit_host)
 

@@ -18,6 +18,6 @@ cmake --build "$work/cmake-build" >"$work/build.log"
 PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --exists headkit
 # shellcheck disable=SC2046
 # shellcheck disable=SC2086
-"$cxx" -std=c++17 $flags "$src/main.cpp" -o "$work/consumer-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs headkit)
+"$cxx" -std=c++17 $flags "$src/main.cpp" -o "$work/consumer-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --static --cflags --libs headkit)
 "$work/consumer-pc"
 echo "consumer test passed"

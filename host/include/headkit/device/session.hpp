@@ -1,0 +1,142 @@
+// A session with a head controller over any Transport: the handshake (identify, schema
+// check, clock sync), commands that block until the firmware acknowledges them (window,
+// retransmission, timeouts: protocol/reliability.hpp), fire-and-forget setpoints, a
+// telemetry subscription, and a clear DeviceLost when the device goes away, after which
+// reconnect() reopens the port and handshakes again. One I/O thread per session.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "headkit/device/clock_sync.hpp"
+#include "headkit/device/transport.hpp"
+#include "headkit/protocol/frame.hpp"
+#include "headkit/protocol/messages.hpp"
+#include "headkit/protocol/reliability.hpp"
+
+namespace headkit::device {
+
+// The firmware refused a command; reason() says why.
+class CommandRefused : public Error {
+ public:
+  CommandRefused(const std::string& what, protocol::NakReason reason) : Error(what), reason_(reason) {}
+  protocol::NakReason reason() const { return reason_; }
+
+ private:
+  protocol::NakReason reason_;
+};
+
+// No answer within the timeout, retransmissions included.
+class DeviceTimeout : public Error {
+ public:
+  using Error::Error;
+};
+
+const char* nak_reason_name(protocol::NakReason reason);
+
+struct SessionOptions {
+  int baud = 921600;
+  std::chrono::milliseconds command_timeout{2000};
+  // What this host believes the schema is (tests set another to play a mismatched host).
+  uint32_t host_schema_hash = protocol::kSchemaHash;
+};
+
+class Session {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using TelemetryHandler = std::function<void(const protocol::Telemetry&, double host_time_us)>;
+
+  // Opens the port (open_port) and handshakes. Throws DeviceTimeout, DeviceLost or
+  // InvalidArgument (the port cannot be opened).
+  static std::unique_ptr<Session> open(const std::string& port, const SessionOptions& options = {});
+  Session(std::unique_ptr<Transport> transport, const SessionOptions& options, std::string reopen_name = "");
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  const protocol::Identify& identity() const { return identity_; }
+  bool schema_matches() const { return schema_differences_.empty(); }
+  // Empty when the schemas agree; else which messages differ, by name.
+  const std::string& schema_differences() const { return schema_differences_; }
+
+  // Sends a command and waits for its ack. Throws CommandRefused (nak), DeviceTimeout,
+  // DeviceLost. Enable is refused here, before anything is sent, when the schemas differ.
+  template <class M>
+  void command(const M& message) {
+    static_assert(M::kTraffic == protocol::Traffic::command, "command() takes commands");
+    uint8_t payload[protocol::kMaxPayloadSize];
+    run_command(M::kId, M::kName, payload, protocol::encode_payload(message, payload));
+  }
+  void enable(uint8_t axis_mask);
+
+  // Latest-wins setpoints: sent at once, never retransmitted.
+  template <class M>
+  void send_setpoint(const M& message) {
+    static_assert(M::kTraffic == protocol::Traffic::setpoint, "send_setpoint() takes setpoints");
+    uint8_t payload[protocol::kMaxPayloadSize];
+    send_frame(M::kId, setpoint_sequence_++, 0, payload, protocol::encode_payload(message, payload));
+  }
+
+  // Starts (rate_hz > 0) or stops the telemetry stream; the handler runs on the I/O thread.
+  void subscribe_telemetry(uint16_t rate_hz, TelemetryHandler handler);
+  uint32_t telemetry_received() const;
+  uint32_t telemetry_lost() const;
+
+  ClockSync clock() const;
+  bool connected() const { return !lost_; }
+  std::string last_error() const;
+  uint32_t retransmissions() const;
+
+  // After DeviceLost: reopen the same port by name and handshake again.
+  void reconnect();
+
+ private:
+  using Sender = protocol::CommandSender<8>;
+  struct Pending {
+    bool done = false;
+    Sender::Outcome outcome = Sender::Outcome::pending;
+    uint8_t reason = 0;
+  };
+
+  void start(std::unique_ptr<Transport> transport);
+  void stop();
+  void handshake();
+  void io_loop();
+  void on_frame(const protocol::FrameHeader& header, const uint8_t* payload, std::size_t size);
+  void run_command(uint8_t id, const char* name, const uint8_t* payload, std::size_t size, bool sync = false);
+  void send_frame(uint8_t id, uint16_t sequence, uint8_t flags, const uint8_t* payload, std::size_t size);
+  int64_t now_us() const;
+
+  SessionOptions options_;
+  std::string reopen_name_;
+  std::unique_ptr<Transport> transport_;
+  std::thread io_;
+  std::atomic<bool> running_{false}, lost_{false};
+
+  mutable std::mutex mutex_;  // everything below
+  std::condition_variable changed_;
+  std::mutex write_mutex_;
+  std::unique_ptr<Sender> sender_;
+  std::map<uint16_t, Pending> pending_;
+  protocol::FrameDecoder decoder_;
+  protocol::Identify identity_;
+  bool identified_ = false;
+  protocol::SchemaReport firmware_schema_;
+  bool schema_reported_ = false;
+  std::string schema_differences_;
+  std::string error_;
+  ClockSync clock_;
+  protocol::LossCounter telemetry_loss_;
+  TelemetryHandler telemetry_handler_;
+  std::atomic<uint16_t> setpoint_sequence_{0};
+  Clock::time_point epoch_ = Clock::now();
+};
+
+}  // namespace headkit::device

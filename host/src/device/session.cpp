@@ -1,0 +1,280 @@
+#include "headkit/device/session.hpp"
+
+#include <sstream>
+
+namespace headkit::device {
+
+using namespace protocol;
+
+const char* nak_reason_name(NakReason r) {
+  switch (r) {
+    case NakReason::unknown_message: return "unknown message";
+    case NakReason::wrong_length: return "wrong payload length";
+    case NakReason::out_of_range: return "a value out of range";
+    case NakReason::beyond_limits: return "beyond the joint limits";
+    case NakReason::schema_mismatch: return "the host's schema differs from the firmware's";
+    case NakReason::not_enabled: return "the axis is not enabled";
+    case NakReason::faulted: return "the axis is faulted";
+    case NakReason::not_synced: return "no session (handshake first)";
+    case NakReason::resend: return "resend";
+  }
+  return "unknown reason";
+}
+
+std::unique_ptr<Session> Session::open(const std::string& port, const SessionOptions& options) {
+  return std::make_unique<Session>(open_port(port, options.baud), options, port);
+}
+
+Session::Session(std::unique_ptr<Transport> transport, const SessionOptions& options, std::string reopen_name)
+    : options_(options), reopen_name_(std::move(reopen_name)) {
+  if (reopen_name_.empty()) reopen_name_ = transport->name();
+  start(std::move(transport));
+  try {
+    handshake();
+  } catch (...) {
+    stop();
+    throw;
+  }
+}
+
+Session::~Session() { stop(); }
+
+int64_t Session::now_us() const {
+  return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - epoch_).count();
+}
+
+void Session::start(std::unique_ptr<Transport> transport) {
+  transport_ = std::move(transport);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // A new first sequence each session, so a late sync from an old one is not this one's.
+    sender_ = std::make_unique<Sender>(1000, static_cast<uint16_t>(now_us() * 2654435761u >> 7));
+    pending_.clear();
+    decoder_ = FrameDecoder();
+    identified_ = schema_reported_ = false;
+    error_.clear();
+    telemetry_loss_ = LossCounter();
+  }
+  lost_ = false;
+  running_ = true;
+  io_ = std::thread([this] { io_loop(); });
+}
+
+void Session::stop() {
+  running_ = false;
+  if (io_.joinable()) io_.join();
+}
+
+void Session::reconnect() {
+  stop();
+  start(open_port(reopen_name_, options_.baud));
+  handshake();
+}
+
+void Session::handshake() {
+  IdentifyRequest hello;
+  hello.host_schema_hash = options_.host_schema_hash;
+  uint8_t payload[kMaxPayloadSize];
+  run_command(IdentifyRequest::kId, IdentifyRequest::kName, payload, encode_payload(hello, payload), true);
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (!identified_) throw DeviceTimeout(transport_->name() + ": the device acknowledged but never identified itself");
+  if (identity_.schema_hash == options_.host_schema_hash) {
+    schema_differences_.clear();
+    return;
+  }
+  lock.unlock();
+  // Ask which messages differ, to say so.
+  uint8_t none[1];
+  run_command(SchemaRequest::kId, SchemaRequest::kName, none, 0);
+  lock.lock();
+  std::ostringstream diff;
+  diff << "the firmware's schema (" << std::hex << identity_.schema_hash << ") differs from this host's ("
+       << options_.host_schema_hash << std::dec << ")";
+  if (schema_reported_) {
+    const SchemaReport ours = schema_report(AllMessages{});
+    std::string differing;
+    for (int i = 0; i < ours.count; ++i) {
+      bool same = false;
+      for (int k = 0; k < firmware_schema_.count; ++k) {
+        same |= firmware_schema_.ids[k] == ours.ids[i] && firmware_schema_.hashes[k] == ours.hashes[i];
+      }
+      if (!same) {
+        dispatch_id(ours.ids[i], [&](auto tag) {
+          differing += (differing.empty() ? "" : ", ") + std::string(decltype(tag)::Message::kName);
+        });
+      }
+    }
+    if (!differing.empty()) diff << "; messages that differ: " << differing;
+  }
+  schema_differences_ = diff.str();
+}
+
+void Session::enable(uint8_t axis_mask) {
+  if (!schema_matches()) throw CommandRefused("refusing to enable motors: " + schema_differences_, NakReason::schema_mismatch);
+  Enable e;
+  e.axis_mask = axis_mask;
+  command(e);
+}
+
+void Session::send_frame(uint8_t id, uint16_t sequence, uint8_t flags, const uint8_t* payload, std::size_t size) {
+  if (lost_) throw DeviceLost(last_error());
+  uint8_t wire[kMaxWireSize];
+  const std::size_t n = encode_frame({kProtocolVersion, id, sequence, flags, static_cast<uint32_t>(now_us())}, payload,
+                                     size, wire, sizeof wire);
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  transport_->write(wire, n);
+}
+
+void Session::run_command(uint8_t id, const char* name, const uint8_t* payload, std::size_t size, bool sync) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const auto deadline = Clock::now() + options_.command_timeout;
+  if (!changed_.wait_until(lock, deadline, [&] { return lost_ || sender_->can_queue(); })) {
+    throw DeviceTimeout(std::string(name) + ": the command window stayed full");
+  }
+  if (lost_) throw DeviceLost(error_);
+  const int32_t seq = sender_->queue(id, payload, size, sync);
+  Pending& p = pending_[static_cast<uint16_t>(seq)];
+  p = Pending{};
+  // Send it now rather than when the I/O thread next wakes.
+  try {
+    sender_->service(
+        static_cast<uint64_t>(now_us()),
+        [&](const Sender::Slot& s) { send_frame(s.message_id, s.sequence, s.flags, s.payload, s.size); },
+        [&](uint16_t done_seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
+          pending_[done_seq] = {true, outcome, reason};
+        });
+  } catch (const DeviceLost& e) {
+    error_ = std::string("device lost: ") + e.what();
+    lost_ = true;
+    throw DeviceLost(error_);
+  }
+  const bool answered = changed_.wait_until(lock, deadline, [&] { return lost_ || pending_[static_cast<uint16_t>(seq)].done; });
+  const Pending result = pending_[static_cast<uint16_t>(seq)];
+  pending_.erase(static_cast<uint16_t>(seq));
+  if (!answered) throw DeviceTimeout(std::string(name) + ": no answer from " + transport_->name() + " in " +
+                                     std::to_string(options_.command_timeout.count()) + " ms");
+  if (lost_ && !result.done) throw DeviceLost(error_);
+  if (result.outcome == Sender::Outcome::nakked) {
+    const auto reason = static_cast<NakReason>(result.reason);
+    throw CommandRefused(std::string(name) + " refused: " + nak_reason_name(reason), reason);
+  }
+  if (result.outcome == Sender::Outcome::gave_up) throw DeviceTimeout(std::string(name) + ": gave up retransmitting");
+}
+
+void Session::io_loop() {
+  uint8_t buffer[512];
+  while (running_) {
+    std::size_t n = 0;
+    try {
+      n = transport_->read(buffer, sizeof buffer, 2);
+    } catch (const DeviceLost& e) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::string("device lost: ") + e.what();
+      lost_ = true;
+      changed_.notify_all();
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (decoder_.push(buffer[i])) on_frame(decoder_.header(), decoder_.payload(), decoder_.payload_size());
+    }
+    try {
+      sender_->service(
+          static_cast<uint64_t>(now_us()),
+          [&](const Sender::Slot& s) { send_frame(s.message_id, s.sequence, s.flags, s.payload, s.size); },
+          [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
+            pending_[seq] = {true, outcome, reason};
+            changed_.notify_all();
+          });
+    } catch (const DeviceLost& e) {
+      error_ = std::string("device lost: ") + e.what();
+      lost_ = true;
+      changed_.notify_all();
+      return;
+    }
+  }
+}
+
+void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t size) {
+  const int64_t now = now_us();
+  auto done = [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
+    pending_[seq] = {true, outcome, reason};
+    changed_.notify_all();
+  };
+  switch (h.message_id) {
+    case Ack::kId: {
+      Ack a;
+      if (decode_payload(payload, size, a) != DecodeError::none) return;
+      // An unambiguous exchange (answered on its first try) is a clock-sync sample.
+      for (std::size_t i = 0; i < Sender::window(); ++i) {
+        const auto& s = sender_->slots()[i];
+        if (s.used && s.sequence == a.sequence && s.tries == 1) {
+          clock_.add(static_cast<int64_t>(s.sent_us), h.time_us, now);
+        }
+      }
+      sender_->on_reply(a.sequence, false, 0, static_cast<uint64_t>(now), done);
+      return;
+    }
+    case Nak::kId: {
+      Nak k;
+      if (decode_payload(payload, size, k) != DecodeError::none) return;
+      if (k.reason == static_cast<uint8_t>(NakReason::resend)) {
+        sender_->on_resend_request(k.sequence, static_cast<uint64_t>(now));
+      } else {
+        sender_->on_reply(k.sequence, true, k.reason, static_cast<uint64_t>(now), done);
+      }
+      return;
+    }
+    case Identify::kId:
+      if (decode_payload(payload, size, identity_) == DecodeError::none) identified_ = true;
+      return;
+    case SchemaReport::kId:
+      if (decode_payload(payload, size, firmware_schema_) == DecodeError::none) schema_reported_ = true;
+      return;
+    case Telemetry::kId: {
+      Telemetry t;
+      if (decode_payload(payload, size, t) != DecodeError::none) return;
+      telemetry_loss_.seen(h.sequence);
+      if (telemetry_handler_) {
+        const double host_time = clock_.ready() ? clock_.host_time_of_stamp(h.time_us, now) : static_cast<double>(now);
+        telemetry_handler_(t, host_time);
+      }
+      return;
+    }
+    default:
+      return;  // stats, faults and debug text: not consumed here yet
+  }
+}
+
+void Session::subscribe_telemetry(uint16_t rate_hz, TelemetryHandler handler) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    telemetry_handler_ = std::move(handler);
+  }
+  TelemetryRequest r;
+  r.rate_hz = rate_hz;
+  command(r);
+}
+
+uint32_t Session::telemetry_received() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return telemetry_loss_.received();
+}
+uint32_t Session::telemetry_lost() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return telemetry_loss_.lost();
+}
+ClockSync Session::clock() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return clock_;
+}
+std::string Session::last_error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return error_;
+}
+uint32_t Session::retransmissions() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sender_->retransmissions();
+}
+
+}  // namespace headkit::device

@@ -1,0 +1,219 @@
+// The host's device session against a firmware endpoint on the other end of a real
+// pseudo-terminal (the way headkit-sim and the QEMU image serve the protocol): handshake,
+// commands exactly once, refusals, telemetry, a mismatched schema, the device vanishing.
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <pty.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <chrono>
+#include <thread>
+
+#include "headkit/device/session.hpp"
+#include "headkit/protocol/firmware_endpoint.hpp"
+
+namespace headkit::device {
+namespace {
+
+using namespace protocol;
+
+struct FakeFirmware {
+  std::atomic<int> gains{0}, enables{0};
+  std::atomic<uint16_t> telemetry_hz{0};
+  void identify(Identify& id) {
+    id.board.set("pty-fake");
+    id.firmware_build.set("test");
+    id.axis_count = 3;
+    id.receive_window = 8;
+    id.loop_rate_hz = 10000;
+  }
+  void stats(Stats&) {}
+  template <class T>
+  void setpoint(const T&, uint32_t) {}
+  NakReason command(const SetGains&) {
+    ++gains;
+    return NakReason{};
+  }
+  NakReason command(const Enable&) {
+    ++enables;
+    return NakReason{};
+  }
+  NakReason command(const SetLimits& l) { return l.max_angle > (1 << 30) ? NakReason::beyond_limits : NakReason{}; }
+  NakReason command(const TelemetryRequest& r) {
+    telemetry_hz = r.rate_hz;
+    return NakReason{};
+  }
+  template <class M>
+  NakReason command(const M&) {
+    return NakReason{};
+  }
+};
+
+class PtyDevice {
+ public:
+  PtyDevice() {
+    char name[128];
+    EXPECT_EQ(::openpty(&master_, &slave_, name, nullptr, nullptr), 0);
+    path_ = name;
+    thread_ = std::thread([this] { run(); });
+  }
+  ~PtyDevice() { unplug(); }
+  const std::string& path() const { return path_; }
+  FakeFirmware firmware;
+
+  // The device goes away: its end of the pty closes.
+  void unplug() {
+    running_ = false;
+    if (thread_.joinable()) thread_.join();
+    if (master_ >= 0) ::close(master_);
+    if (slave_ >= 0) ::close(slave_);
+    master_ = slave_ = -1;
+  }
+
+ private:
+  struct Tx {
+    int fd;
+    void operator()(const uint8_t* w, size_t n) {
+      size_t done = 0;
+      while (done < n) {
+        const ssize_t k = ::write(fd, w + done, n - done);
+        if (k <= 0) return;
+        done += static_cast<size_t>(k);
+      }
+    }
+  };
+  void run() {
+    Tx tx{master_};
+    FirmwareEndpoint<FakeFirmware, Tx> endpoint(firmware, tx);
+    const auto start = std::chrono::steady_clock::now();
+    auto next_telemetry = start;
+    uint8_t buf[256];
+    while (running_) {
+      pollfd p{master_, POLLIN, 0};
+      const auto now = std::chrono::steady_clock::now();
+      const uint32_t t_us = static_cast<uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(now - start).count());
+      if (::poll(&p, 1, 1) > 0 && (p.revents & POLLIN)) {
+        const ssize_t n = ::read(master_, buf, sizeof buf);
+        for (ssize_t i = 0; i < n; ++i) endpoint.on_byte(buf[i], t_us);
+      }
+      const uint16_t hz = firmware.telemetry_hz;
+      if (hz > 0 && now >= next_telemetry) {
+        Telemetry t;
+        t.position[0] = static_cast<int32_t>(t_us);
+        endpoint.send(t);
+        next_telemetry = now + std::chrono::microseconds(1000000 / hz);
+      }
+    }
+  }
+  int master_ = -1, slave_ = -1;
+  std::string path_;
+  std::atomic<bool> running_{true};
+  std::thread thread_;
+};
+
+TEST(SessionPty, HandshakeCommandsAndRefusals) {
+  PtyDevice device;
+  auto session = Session::open(device.path());
+  EXPECT_STREQ(session->identity().board.chars, "pty-fake");
+  EXPECT_EQ(session->identity().schema_hash, kSchemaHash);
+  EXPECT_TRUE(session->schema_matches());
+  session->enable(0x7);
+  EXPECT_EQ(device.firmware.enables, 1);
+  std::vector<double> rtt_us;
+  for (int i = 0; i < 200; ++i) {
+    SetGains g;
+    g.axis = static_cast<uint8_t>(i % 3);
+    g.position_kp = i;
+    const auto t0 = std::chrono::steady_clock::now();
+    session->command(g);
+    rtt_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  EXPECT_EQ(device.firmware.gains, 200);  // each exactly once
+  std::sort(rtt_us.begin(), rtt_us.end());
+  std::printf("command round trip over a pty (blocking command()): median %.0f us, 90th percentile %.0f us\n",
+              rtt_us[rtt_us.size() / 2], rtt_us[rtt_us.size() * 9 / 10]);
+  SetLimits l;
+  l.axis = 1, l.min_angle = -10, l.max_angle = (1 << 30) + 1, l.max_velocity = 1, l.max_acceleration = 1;
+  try {
+    session->command(l);
+    ADD_FAILURE() << "a command beyond the limits was accepted";
+  } catch (const CommandRefused& e) {
+    EXPECT_EQ(e.reason(), NakReason::beyond_limits);
+    EXPECT_NE(std::string(e.what()).find("set_limits refused: beyond the joint limits"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(session->clock().ready());
+}
+
+TEST(SessionPty, TelemetrySubscription) {
+  PtyDevice device;
+  auto session = Session::open(device.path());
+  std::atomic<int> seen{0};
+  session->subscribe_telemetry(500, [&](const Telemetry&, double) { ++seen; });
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  session->subscribe_telemetry(0, nullptr);
+  EXPECT_GT(seen.load(), 100);
+  EXPECT_EQ(session->telemetry_lost(), 0u);
+  EXPECT_EQ(session->telemetry_received(), static_cast<uint32_t>(seen.load()));
+}
+
+TEST(SessionPty, AHostWithAnotherSchemaRefusesToEnableAndSaysWhatDiffers) {
+  PtyDevice device;
+  SessionOptions options;
+  options.host_schema_hash = kSchemaHash ^ 0x1234;
+  auto session = std::make_unique<Session>(open_tty(device.path()), options);
+  EXPECT_FALSE(session->schema_matches());
+  EXPECT_NE(session->schema_differences().find("differs from this host's"), std::string::npos)
+      << session->schema_differences();
+  EXPECT_THROW(session->enable(1), CommandRefused);
+  // Even sent anyway, the firmware refuses it: the motors stay off.
+  Enable e;
+  e.axis_mask = 1;
+  try {
+    session->command(e);
+    ADD_FAILURE() << "the firmware enabled motors for a mismatched host";
+  } catch (const CommandRefused& r) {
+    EXPECT_EQ(r.reason(), NakReason::schema_mismatch);
+  }
+  EXPECT_EQ(device.firmware.enables, 0);
+}
+
+TEST(SessionPty, TheDeviceDisappearingIsAClearErrorAndReconnectionNeedsItBack) {
+  auto device = std::make_unique<PtyDevice>();
+  const std::string path = device->path();
+  auto session = Session::open(path);
+  SetGains g;
+  session->command(g);
+  device->unplug();
+  bool lost = false;
+  for (int i = 0; i < 50 && !lost; ++i) {
+    try {
+      session->command(g);
+    } catch (const DeviceLost& e) {
+      lost = true;
+      EXPECT_NE(std::string(e.what()).find("device lost"), std::string::npos) << e.what();
+    } catch (const DeviceTimeout&) {
+      // the hang-up may be noticed only on the next read
+    }
+  }
+  EXPECT_TRUE(lost);
+  EXPECT_FALSE(session->connected());
+  EXPECT_THROW(session->reconnect(), Error);  // the pty is gone
+}
+
+TEST(Transport, PortsEnumerateAndAMissingPortIsAClearError) {
+  const auto ports = list_ports();  // none on a CI machine, perhaps: it must not fail
+  for (const auto& p : ports) EXPECT_FALSE(p.name.empty());
+  try {
+    open_serial_port("/dev/ttyNOSUCHPORT0");
+    ADD_FAILURE() << "opened a port that does not exist";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/ttyNOSUCHPORT0"), std::string::npos);
+  }
+  EXPECT_THROW(open_tty("/dev/null"), InvalidArgument);  // not a terminal
+}
+
+}  // namespace
+}  // namespace headkit::device
