@@ -20,4 +20,12 @@ else()
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_golden_qemu.sh $<TARGET_FILE:headkit_golden_gen>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/arm-corrupt --corrupt)
   set_tests_properties(golden.cortex_m4_bit_identical golden.detects_a_difference PROPERTIES TIMEOUT 900)
+
+  # Golden byte traces of a session, decoded by headkit-framedump.
+  add_executable(headkit_make_trace make_trace.cpp)
+  target_link_libraries(headkit_make_trace PRIVATE headkit_protocol)
+  headkit_strict(headkit_make_trace)
+  add_test(NAME golden.session_byte_traces
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_traces.sh $<TARGET_FILE:headkit_make_trace>
+                   $<TARGET_FILE:headkit_framedump> ${CMAKE_CURRENT_SOURCE_DIR}/traces ${CMAKE_CURRENT_BINARY_DIR}/traces)
 endif()

@@ -129,6 +129,23 @@ struct SetGains {
   }
 };
 
+// The trajectory generator's bounds for saccades: a trapezoid (max_jerk = 0) or an
+// S-curve within velocity, acceleration and jerk limits.
+struct SetTrajectory {
+  HEADKIT_MESSAGE(0x22, "set_trajectory", command)
+  uint8_t axis = 0;
+  int32_t max_velocity = 0;      // steps per ms
+  int32_t max_acceleration = 0;  // steps per ms^2
+  int32_t max_jerk = 0;          // steps per ms^3; 0: trapezoid
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("axis", s.axis);
+    v.field("max_velocity", s.max_velocity);
+    v.field("max_acceleration", s.max_acceleration);
+    v.field("max_jerk", s.max_jerk);
+  }
+  constexpr bool valid() const { return axis < kAxes && max_velocity > 0 && max_acceleration > 0 && max_jerk >= 0; }
+};
+
 struct Enable {
   HEADKIT_MESSAGE(0x23, "enable", command)
   uint8_t axis_mask = 0;
@@ -298,7 +315,7 @@ struct DebugText {
 
 template <class... M>
 struct MessageList {};
-using AllMessages = MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, Enable,
+using AllMessages = MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, SetTrajectory, Enable,
                                 Disable, EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ack, Nak, Telemetry,
                                 Stats, SchemaReport, FaultReport, DebugText>;
 
