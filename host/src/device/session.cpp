@@ -75,7 +75,17 @@ void Session::handshake() {
   IdentifyRequest hello;
   hello.host_schema_hash = options_.host_schema_hash;
   uint8_t payload[kMaxPayloadSize];
-  run_command(IdentifyRequest::kId, IdentifyRequest::kName, payload, encode_payload(hello, payload), true);
+  const std::size_t hello_size = encode_payload(hello, payload);
+  run_command(IdentifyRequest::kId, IdentifyRequest::kName, payload, hello_size, true);
+  // The identity travels in its own frame ahead of the ack; if the link lost it, ask again
+  // (within the session now, so without the sync flag).
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (identified_) break;
+    }
+    run_command(IdentifyRequest::kId, IdentifyRequest::kName, payload, hello_size);
+  }
   std::unique_lock<std::mutex> lock(mutex_);
   if (!identified_) throw DeviceTimeout(transport_->name() + ": the device acknowledged but never identified itself");
   if (identity_.schema_hash == options_.host_schema_hash) {
@@ -83,9 +93,13 @@ void Session::handshake() {
     return;
   }
   lock.unlock();
-  // Ask which messages differ, to say so.
+  // Ask which messages differ, to say so (again if the report was lost on the way).
   uint8_t none[1];
-  run_command(SchemaRequest::kId, SchemaRequest::kName, none, 0);
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    run_command(SchemaRequest::kId, SchemaRequest::kName, none, 0);
+    std::lock_guard<std::mutex> relock(mutex_);
+    if (schema_reported_) break;
+  }
   lock.lock();
   std::ostringstream diff;
   diff << "the firmware's schema (" << std::hex << identity_.schema_hash << ") differs from this host's ("
