@@ -9,6 +9,7 @@ packages=(
   cmake g++ make pkg-config               # build
   libeigen3-dev                           # host math
   libcli11-dev nlohmann-json3-dev         # the CLI's argument parsing and JSON
+  libserialport-dev                       # the device client's real serial ports
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   qemu-system-arm                         # runs the Cortex-M4 images (golden vectors, costs)
   clang libclang-rt-14-dev                # libFuzzer (with ASan + UBSan) for the protocol fuzz target
