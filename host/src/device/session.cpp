@@ -150,18 +150,7 @@ void Session::run_command(uint8_t id, const char* name, const uint8_t* payload, 
   Pending& p = pending_[static_cast<uint16_t>(seq)];
   p = Pending{};
   // Send it now rather than when the I/O thread next wakes.
-  try {
-    sender_->service(
-        static_cast<uint64_t>(now_us()),
-        [&](const Sender::Slot& s) { send_frame(s.message_id, s.sequence, s.flags, s.payload, s.size); },
-        [&](uint16_t done_seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
-          pending_[done_seq] = {true, outcome, reason};
-        });
-  } catch (const DeviceLost& e) {
-    error_ = std::string("device lost: ") + e.what();
-    lost_ = true;
-    throw DeviceLost(error_);
-  }
+  if (!service_sender()) throw DeviceLost(error_);
   const bool answered = changed_.wait_until(lock, deadline, [&] { return lost_ || pending_[static_cast<uint16_t>(seq)].done; });
   const Pending result = pending_[static_cast<uint16_t>(seq)];
   pending_.erase(static_cast<uint16_t>(seq));
@@ -175,6 +164,28 @@ void Session::run_command(uint8_t id, const char* name, const uint8_t* payload, 
   if (result.outcome == Sender::Outcome::gave_up) throw DeviceTimeout(std::string(name) + ": gave up retransmitting");
 }
 
+void Session::mark_lost(const DeviceLost& e) {
+  error_ = std::string("device lost: ") + e.what();
+  lost_ = true;
+  changed_.notify_all();
+}
+
+bool Session::service_sender() {
+  try {
+    sender_->service(
+        static_cast<uint64_t>(now_us()),
+        [&](const Sender::Slot& s) { send_frame(s.message_id, s.sequence, s.flags, s.payload, s.size); },
+        [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
+          pending_[seq] = {true, outcome, reason};
+          changed_.notify_all();
+        });
+    return true;
+  } catch (const DeviceLost& e) {
+    mark_lost(e);
+    return false;
+  }
+}
+
 void Session::io_loop() {
   uint8_t buffer[512];
   while (running_) {
@@ -183,29 +194,14 @@ void Session::io_loop() {
       n = transport_->read(buffer, sizeof buffer, 2);
     } catch (const DeviceLost& e) {
       std::lock_guard<std::mutex> lock(mutex_);
-      error_ = std::string("device lost: ") + e.what();
-      lost_ = true;
-      changed_.notify_all();
+      mark_lost(e);
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
     for (std::size_t i = 0; i < n; ++i) {
       if (decoder_.push(buffer[i])) on_frame(decoder_.header(), decoder_.payload(), decoder_.payload_size());
     }
-    try {
-      sender_->service(
-          static_cast<uint64_t>(now_us()),
-          [&](const Sender::Slot& s) { send_frame(s.message_id, s.sequence, s.flags, s.payload, s.size); },
-          [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
-            pending_[seq] = {true, outcome, reason};
-            changed_.notify_all();
-          });
-    } catch (const DeviceLost& e) {
-      error_ = std::string("device lost: ") + e.what();
-      lost_ = true;
-      changed_.notify_all();
-      return;
-    }
+    if (!service_sender()) return;
   }
 }
 

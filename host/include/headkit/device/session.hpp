@@ -109,6 +109,9 @@ class Session {
   void stop();
   void handshake();
   void io_loop();
+  // With mutex_ held: sends what is due; false (and the session lost) if the port failed.
+  bool service_sender();
+  void mark_lost(const DeviceLost& e);
   void on_frame(const protocol::FrameHeader& header, const uint8_t* payload, std::size_t size);
   void run_command(uint8_t id, const char* name, const uint8_t* payload, std::size_t size, bool sync = false);
   void send_frame(uint8_t id, uint16_t sequence, uint8_t flags, const uint8_t* payload, std::size_t size);
