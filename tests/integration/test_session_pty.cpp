@@ -203,6 +203,36 @@ TEST(SessionPty, TheDeviceDisappearingIsAClearErrorAndReconnectionNeedsItBack) {
   EXPECT_THROW(session->reconnect(), Error);  // the pty is gone
 }
 
+TEST(SessionPty, ReconnectsWhenTheDeviceComesBackAtItsName) {
+  // A stable name (as udev gives a real head) pointing at whichever pty the device has.
+  const std::string link = ::testing::TempDir() + "/headkit-test-head-" + std::to_string(::getpid());
+  auto first = std::make_unique<PtyDevice>();
+  ::unlink(link.c_str());
+  ASSERT_EQ(::symlink(first->path().c_str(), link.c_str()), 0);
+  auto session = Session::open(link);
+  SetGains g;
+  session->command(g);
+  first->unplug();
+  bool lost = false;
+  for (int i = 0; i < 50 && !lost; ++i) {
+    try {
+      session->command(g);
+    } catch (const DeviceLost&) {
+      lost = true;
+    } catch (const DeviceTimeout&) {
+    }
+  }
+  ASSERT_TRUE(lost);
+  PtyDevice second;
+  ::unlink(link.c_str());
+  ASSERT_EQ(::symlink(second.path().c_str(), link.c_str()), 0);
+  session->reconnect();
+  EXPECT_TRUE(session->connected());
+  session->command(g);
+  EXPECT_EQ(second.firmware.gains, 1);
+  ::unlink(link.c_str());
+}
+
 TEST(Transport, PortsEnumerateAndAMissingPortIsAClearError) {
   const auto ports = list_ports();  // none on a CI machine, perhaps: it must not fail
   for (const auto& p : ports) EXPECT_FALSE(p.name.empty());
