@@ -15,7 +15,8 @@ add_executable(headkit_host_tests
   test_rigid.cpp
   test_robot_state.cpp
   test_stereo.cpp
+  test_trajectory.cpp
   test_val_location.cpp)
-target_link_libraries(headkit_host_tests PRIVATE headkit::host headkit::protocol GTest::gtest_main)
+target_link_libraries(headkit_host_tests PRIVATE headkit::host headkit::protocol headkit::firmware GTest::gtest_main)
 headkit_strict(headkit_host_tests)
 gtest_discover_tests(headkit_host_tests DISCOVERY_TIMEOUT 60)
