@@ -114,6 +114,21 @@ class PtyDevice {
   std::thread thread_;
 };
 
+// After the device is unplugged: commands until one reports DeviceLost (the hang-up may be
+// noticed only on a later read); returns its message, or "" if none did.
+std::string command_until_lost(Session& session) {
+  SetGains g;
+  for (int i = 0; i < 50; ++i) {
+    try {
+      session.command(g);
+    } catch (const DeviceLost& e) {
+      return e.what();
+    } catch (const DeviceTimeout&) {
+    }
+  }
+  return "";
+}
+
 TEST(SessionPty, HandshakeCommandsAndRefusals) {
   PtyDevice device;
   auto session = Session::open(device.path());
@@ -187,18 +202,7 @@ TEST(SessionPty, TheDeviceDisappearingIsAClearErrorAndReconnectionNeedsItBack) {
   SetGains g;
   session->command(g);
   device->unplug();
-  bool lost = false;
-  for (int i = 0; i < 50 && !lost; ++i) {
-    try {
-      session->command(g);
-    } catch (const DeviceLost& e) {
-      lost = true;
-      EXPECT_NE(std::string(e.what()).find("device lost"), std::string::npos) << e.what();
-    } catch (const DeviceTimeout&) {
-      // the hang-up may be noticed only on the next read
-    }
-  }
-  EXPECT_TRUE(lost);
+  EXPECT_NE(command_until_lost(*session).find("device lost"), std::string::npos);
   EXPECT_FALSE(session->connected());
   EXPECT_THROW(session->reconnect(), Error);  // the pty is gone
 }
@@ -213,16 +217,7 @@ TEST(SessionPty, ReconnectsWhenTheDeviceComesBackAtItsName) {
   SetGains g;
   session->command(g);
   first->unplug();
-  bool lost = false;
-  for (int i = 0; i < 50 && !lost; ++i) {
-    try {
-      session->command(g);
-    } catch (const DeviceLost&) {
-      lost = true;
-    } catch (const DeviceTimeout&) {
-    }
-  }
-  ASSERT_TRUE(lost);
+  ASSERT_FALSE(command_until_lost(*session).empty());
   PtyDevice second;
   ::unlink(link.c_str());
   ASSERT_EQ(::symlink(second.path().c_str(), link.c_str()), 0);
