@@ -127,9 +127,7 @@ class CommandReceiver {
       for (auto& h : held_) h.used = false;
     }
     if (!synced_) return Verdict::unsynced;
-    if (sequence_after(sequence, highest_seen_) || sequence == next_) {
-      if (!sequence_after(highest_seen_, sequence)) highest_seen_ = sequence;
-    }
+    if (sequence_after(sequence, highest_seen_)) highest_seen_ = sequence;
     if (sequence == next_) return Verdict::execute;
     if (sequence_after(sequence, next_)) {
       ++out_of_order_;
@@ -330,18 +328,13 @@ class CommandSender {
   uint32_t late_replies() const { return late_replies_; }
 
  private:
-  Slot* free_slot() {
-    for (Slot& s : slots_) {
-      if (!s.used) return &s;
-    }
-    return nullptr;
-  }
   const Slot* free_slot() const {
     for (const Slot& s : slots_) {
       if (!s.used) return &s;
     }
     return nullptr;
   }
+  Slot* free_slot() { return const_cast<Slot*>(static_cast<const CommandSender*>(this)->free_slot()); }
 
   Slot slots_[Window];
   uint16_t next_;
