@@ -1,5 +1,11 @@
-# boards/: one folder per board. qemu-an386 (Cortex-M4F under QEMU) builds in the ARM
-# cross build; the simulator and the real MCU arrive with the firmware (issue 5).
-if(CMAKE_CROSSCOMPILING AND HEADKIT_ARM_CPU STREQUAL "cortex-m4")
+# boards/: one folder per board, plus the plant model the boards without motors share.
+#   sim          the core built natively against the plant, served on a pty (headkit-sim)
+#   qemu-an386   the Cortex-M4F image with the plant inside, under qemu-system-arm
+#   stm32f405    the real head controller (Cortex-M4F, 168 MHz)
+add_subdirectory(plant)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(sim)
+elseif(HEADKIT_ARM_CPU STREQUAL "cortex-m4")
   add_subdirectory(qemu-an386)
+  add_subdirectory(stm32f405)
 endif()

@@ -1,8 +1,6 @@
 # firmware/: the portable control core (servo loops, trajectories, supervisor, commands)
-# against a small board interface. So far: the trajectory generator (issue 5 builds the rest).
-add_library(headkit_firmware STATIC src/trajectory.cpp)
+# against a small board interface (include/headkit/firmware/board.hpp). Float control:
+# every board this build targets has an FPU (Cortex-M4F); see README for M0+/M3.
+headkit_freestanding_library(headkit_firmware src/trajectory.cpp src/axis_controller.cpp src/head_controller.cpp)
 add_library(headkit::firmware ALIAS headkit_firmware)
-target_include_directories(headkit_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(headkit_firmware PUBLIC headkit_shared headkit_protocol)
-target_compile_options(headkit_firmware PRIVATE -ffreestanding -fno-exceptions -fno-rtti)
-headkit_strict(headkit_firmware)

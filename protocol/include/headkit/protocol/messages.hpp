@@ -252,13 +252,20 @@ struct Telemetry {
 
 struct Stats {
   HEADKIT_MESSAGE(0x41, "stats", reply)
-  uint16_t loop_time_max_us = 0, loop_time_mean_us = 0, cpu_load_permille = 0;
+  // The control tick's duration in the board's clock, as ns (under QEMU -icount shift=0 a
+  // ns is one instruction), the worst and the mean since the previous stats request.
+  uint32_t loop_time_max_ns = 0, loop_time_mean_ns = 0;
+  uint16_t cpu_load_permille = 0;
+  uint32_t loop_rate_hz = 0, ticks = 0, overruns = 0;
   uint32_t rx_frames = 0, rx_bad_crc = 0, rx_bad_stuffing = 0, rx_too_long = 0, rx_too_short = 0;
   uint32_t duplicates = 0, naks_sent = 0;
   template <class S, class V> static constexpr void fields(S& s, V& v) {
-    v.field("loop_time_max_us", s.loop_time_max_us);
-    v.field("loop_time_mean_us", s.loop_time_mean_us);
+    v.field("loop_time_max_ns", s.loop_time_max_ns);
+    v.field("loop_time_mean_ns", s.loop_time_mean_ns);
     v.field("cpu_load_permille", s.cpu_load_permille);
+    v.field("loop_rate_hz", s.loop_rate_hz);
+    v.field("ticks", s.ticks);
+    v.field("overruns", s.overruns);
     v.field("rx_frames", s.rx_frames);
     v.field("rx_bad_crc", s.rx_bad_crc);
     v.field("rx_bad_stuffing", s.rx_bad_stuffing);

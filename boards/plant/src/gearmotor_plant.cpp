@@ -1,0 +1,150 @@
+#include "headkit/plant/gearmotor_plant.hpp"
+
+namespace headkit::plant {
+namespace {
+
+float abs_f(float v) { return v < 0 ? -v : v; }
+float sign(float v) { return v > 0 ? 1.0f : (v < 0 ? -1.0f : 0.0f); }
+float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+// exp(x) for x <= 0 without libm (freestanding): squaring a short Taylor series.
+float exp_negative(float x) {
+  int halvings = 0;
+  while (x < -0.125f) {
+    x *= 0.5f;
+    ++halvings;
+  }
+  float r = 1.0f + x * (1.0f + x * (0.5f + x * (1.0f / 6.0f + x * (1.0f / 24.0f))));
+  while (halvings-- > 0) r *= r;
+  return r;
+}
+
+float sqrt_f(float v) {
+  if (v <= 0) return 0;
+  float r = v > 1.0f ? v : 1.0f;
+  for (int i = 0; i < 40; ++i) r = 0.5f * (r + v / r);
+  return r;
+}
+
+// Integrates one inertia under drive torque `drive` with Coulomb friction `coulomb`
+// (stiction: it stays at rest while the drive cannot beat the friction) and viscous b.
+float integrate_velocity(float v, float drive, float coulomb, float viscous, float inertia, float h) {
+  if (v == 0.0f && abs_f(drive) <= coulomb) return 0.0f;
+  const float direction = v != 0.0f ? sign(v) : sign(drive);
+  const float next = v + h * (drive - coulomb * direction - viscous * v) / inertia;
+  // Friction brings it to rest; it does not reverse it.
+  if (v != 0.0f && sign(next) != sign(v) && abs_f(drive) <= coulomb) return 0.0f;
+  return next;
+}
+
+}  // namespace
+
+GearmotorPlant::GearmotorPlant(const firmware::GearmotorData& d, float substep_s) : data_(d), substep_s_(substep_s) {
+  const float n = static_cast<float>(d.gear_ratio);
+  motor_inertia_ = d.rotor_inertia_kgm2 * n * n;
+  motor_friction_ = d.friction_Nm * n;
+  motor_viscous_ = d.viscous_Nms * n * n;
+  torque_per_amp_ = d.torque_constant_Nm_A * n * d.gear_efficiency;
+  emf_per_rad_s_ = d.torque_constant_Nm_A * n;
+  current_decay_ = exp_negative(-substep_s * d.resistance_ohm / d.inductance_H);
+}
+
+void GearmotorPlant::set_angle(float joint_rad) {
+  motor_angle_ = joint_rad;
+  load_angle_ = joint_rad;
+  motor_velocity_ = load_velocity_ = current_ = 0;
+}
+
+void GearmotorPlant::step(float dt_s, bool enabled, float duty) {
+  const float volts = clamp(duty, -1.0f, 1.0f) * data_.supply_V;
+  time_debt_ += dt_s;
+  while (time_debt_ >= 0.5f * substep_s_) {
+    substep(substep_s_, enabled, volts);
+    time_debt_ -= substep_s_;
+  }
+}
+
+void GearmotorPlant::substep(float h, bool enabled, float volts) {
+  // The current over the substep, exactly for a constant back-EMF.
+  if (enabled) {
+    const float steady = (volts - emf_per_rad_s_ * motor_velocity_) / data_.resistance_ohm;
+    current_ = steady + (current_ - steady) * current_decay_;
+    current_ = clamp(current_, -data_.current_limit_A, data_.current_limit_A);
+  } else {
+    current_ = 0;
+  }
+  const float motor_torque = torque_per_amp_ * current_;
+  const float half_gap = 0.5f * data_.backlash_rad;
+  const float gap = motor_angle_ - load_angle_;
+  const float combined = motor_inertia_ + data_.load_inertia_kgm2;
+
+  // In contact when the teeth touch and the motor pushes into the load (not away).
+  const bool touching_plus = gap >= half_gap && motor_torque >= 0.0f;
+  const bool touching_minus = gap <= -half_gap && motor_torque <= 0.0f;
+  if ((touching_plus || touching_minus) && data_.backlash_rad > 0.0f) {
+    const float v = integrate_velocity(motor_velocity_, motor_torque, motor_friction_, motor_viscous_, combined, h);
+    motor_velocity_ = load_velocity_ = v;
+    motor_angle_ += h * v;
+    load_angle_ = motor_angle_ - (touching_plus ? half_gap : -half_gap);
+    return;
+  }
+  if (data_.backlash_rad <= 0.0f) {
+    const float v = integrate_velocity(motor_velocity_, motor_torque, motor_friction_, motor_viscous_, combined, h);
+    motor_velocity_ = load_velocity_ = v;
+    motor_angle_ += h * v;
+    load_angle_ = motor_angle_;
+    return;
+  }
+  // Inside the gap: each side on its own (the load coasts; its bearings' friction is taken
+  // into the motor-side figure, so the load only keeps its momentum).
+  motor_velocity_ = integrate_velocity(motor_velocity_, motor_torque, motor_friction_, motor_viscous_, motor_inertia_, h);
+  motor_angle_ += h * motor_velocity_;
+  load_angle_ += h * load_velocity_;
+  const float new_gap = motor_angle_ - load_angle_;
+  if (new_gap > half_gap || new_gap < -half_gap) {
+    // The teeth meet: a perfectly inelastic contact shares the momentum.
+    const float v = (motor_inertia_ * motor_velocity_ + data_.load_inertia_kgm2 * load_velocity_) / combined;
+    motor_velocity_ = load_velocity_ = v;
+    load_angle_ = motor_angle_ - (new_gap > 0 ? half_gap : -half_gap);
+  }
+}
+
+int32_t GearmotorPlant::encoder_counts() const {
+  if (encoder_frozen_) return frozen_counts_;
+  const float motor_turns = motor_angle_ * static_cast<float>(data_.gear_ratio) / (2.0f * firmware::kPi);
+  const float counts = motor_turns * static_cast<float>(data_.encoder_counts_per_rev);
+  const int32_t c = static_cast<int32_t>(counts);
+  return counts < 0 && static_cast<float>(c) != counts ? c - 1 : c;  // floor
+}
+
+float time_optimal_bound_s(const firmware::GearmotorData& d, float distance_rad) {
+  // Forward: the most acceleration from rest; backward from the target: the most braking.
+  // The fastest profile is the lower of the two speed envelopes over the path.
+  const float n = static_cast<float>(d.gear_ratio);
+  const float inertia = d.rotor_inertia_kgm2 * n * n + d.load_inertia_kgm2;
+  const float kt = d.torque_constant_Nm_A * n * d.gear_efficiency, ke = d.torque_constant_Nm_A * n;
+  const float friction = d.friction_Nm * n, viscous = d.viscous_Nms * n * n;
+  const int steps = 4000;
+  const float dx = abs_f(distance_rad) / steps;
+  static float forward[4001];
+  float v = 0;
+  forward[0] = 0;
+  for (int i = 0; i < steps; ++i) {
+    const float current = clamp((d.supply_V - ke * v) / d.resistance_ohm, 0.0f, d.current_limit_A);
+    const float a = (kt * current - friction - viscous * v) / inertia;
+    v = sqrt_f(v * v + 2.0f * a * dx);
+    forward[i + 1] = v;
+  }
+  float backward = 0, t = 0;
+  for (int i = steps; i > 0; --i) {
+    const float a = (kt * d.current_limit_A + friction + viscous * backward) / inertia;
+    const float next = sqrt_f(backward * backward + 2.0f * a * dx);
+    const float v0 = forward[i] < backward ? forward[i] : backward;
+    const float v1 = forward[i - 1] < next ? forward[i - 1] : next;
+    t += 2.0f * dx / (v0 + v1 > 1e-9f ? v0 + v1 : 1e-9f);
+    backward = next;
+  }
+  return t;
+}
+
+}  // namespace headkit::plant

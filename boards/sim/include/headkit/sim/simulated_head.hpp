@@ -1,0 +1,64 @@
+// The head in software: the control core on a Board whose motors are three plant models
+// and whose clock is simulated time. step() advances one control period: the plants move
+// under the bridge commands of the last tick, then the core ticks. Serial bytes go in
+// with receive() and come out of take_transmitted(). Used by headkit-sim (in real time on
+// a pty), by the servo tests and by the servo benchmark (as fast as it computes).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "headkit/firmware/head_controller.hpp"
+#include "headkit/plant/gearmotor_plant.hpp"
+
+namespace headkit::sim {
+
+class SimulatedHead final : public firmware::Board {
+ public:
+  explicit SimulatedHead(const firmware::HeadConfig& config = firmware::default_head_config("sim"));
+
+  // Places an axis at rest at a joint angle and restarts the firmware (a power cycle), so
+  // it boots seeing the encoders there.
+  void restart_with(int axis, float joint_rad);
+  void step();
+  void step_for_ms(uint32_t ms);
+  void receive(const uint8_t* bytes, std::size_t size);
+  std::vector<uint8_t> take_transmitted();
+
+  firmware::HeadController& core() { return *core_; }
+  plant::GearmotorPlant& plant(int axis) { return plants_[axis]; }
+  double time_s() const { return static_cast<double>(time_us_) * 1e-6; }
+  void set_estop(bool on) { estop_ = on; }
+
+  // Board
+  uint32_t now_us() override { return static_cast<uint32_t>(time_us_); }
+  uint32_t profile_ns() override;
+  int32_t encoder_counts(int axis) override { return plants_[axis].encoder_counts(); }
+  void set_motor(int axis, bool enabled, float duty) override {
+    enabled_[axis] = enabled;
+    duty_[axis] = duty;
+  }
+  void serial_write(const uint8_t* bytes, std::size_t size) override { tx_.insert(tx_.end(), bytes, bytes + size); }
+  void kick_watchdog() override { ++watchdog_kicks_; }
+  bool estop_input() override { return estop_; }
+
+  uint64_t watchdog_kicks() const { return watchdog_kicks_; }
+
+ private:
+  std::vector<plant::GearmotorPlant> plants_;
+  bool enabled_[3] = {};
+  float duty_[3] = {};
+  uint64_t time_us_ = 0;
+  double period_us_;
+  double time_accumulator_us_ = 0;
+  bool estop_ = false;
+  uint64_t watchdog_kicks_ = 0;
+  std::vector<uint8_t> tx_;
+  std::chrono::steady_clock::time_point epoch_ = std::chrono::steady_clock::now();
+  firmware::HeadConfig config_;
+  std::unique_ptr<firmware::HeadController> core_;
+};
+
+}  // namespace headkit::sim

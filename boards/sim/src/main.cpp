@@ -1,0 +1,125 @@
+// headkit-sim: the simulated head in real time, serving the protocol on a pseudo-terminal.
+// The first line on stdout is `port: /dev/pts/N`; point a host session at it. Runs until
+// SIGINT/SIGTERM. Every millisecond of wall time it takes what the host sent, runs the
+// control ticks that are due and writes what the firmware sent.
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <string>
+
+#include "headkit/sim/simulated_head.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+[[noreturn]] void usage(int status) {
+  std::fprintf(status ? stderr : stdout,
+               "usage: headkit-sim [--loop-hz N] [--freeze-encoder AXIS --after-ms T]\n"
+               "Runs the simulated head in real time on a pseudo-terminal and prints\n"
+               "`port: /dev/pts/N` first. AXIS is 0 (alt), 1 (az_left) or 2 (az_right).\n");
+  std::exit(status);
+}
+
+long parse_long(const char* flag, const char* text, long lo, long hi) {
+  char* end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (end == text || *end != 0 || v < lo || v > hi) {
+    std::fprintf(stderr, "headkit-sim: %s wants an integer in [%ld, %ld], got '%s'\n", flag, lo, hi, text);
+    std::exit(2);
+  }
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long loop_hz = 10000, freeze_axis = -1, freeze_after_ms = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") usage(0);
+    if (i + 1 >= argc) usage(2);
+    if (a == "--loop-hz") {
+      loop_hz = parse_long("--loop-hz", argv[++i], 100, 50000);
+    } else if (a == "--freeze-encoder") {
+      freeze_axis = parse_long("--freeze-encoder", argv[++i], 0, 2);
+    } else if (a == "--after-ms") {
+      freeze_after_ms = parse_long("--after-ms", argv[++i], 0, 86400000);
+    } else {
+      usage(2);
+    }
+  }
+
+  int master = -1, slave = -1;
+  char name[256];
+  termios raw{};
+  cfmakeraw(&raw);
+  if (openpty(&master, &slave, name, &raw, nullptr) != 0) {
+    std::fprintf(stderr, "headkit-sim: cannot open a pseudo-terminal: %s\n", std::strerror(errno));
+    return 1;
+  }
+  // Keep the slave open: the pty then outlives each host session, and writes never fail
+  // with EIO while no host is attached.
+  fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
+  std::printf("port: %s\n", name);
+  std::fflush(stdout);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  headkit::firmware::HeadConfig config = headkit::firmware::default_head_config("headkit-sim");
+  config.loop_rate_hz = static_cast<uint32_t>(loop_hz);
+  headkit::sim::SimulatedHead head(config);
+  std::fprintf(stderr, "headkit-sim: %ld Hz control loop, 3 axes, on %s\n", loop_hz, name);
+
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  const double start_s = static_cast<double>(next.tv_sec) + 1e-9 * static_cast<double>(next.tv_nsec);
+  uint64_t ticks_done = 0;
+  uint8_t buffer[4096];
+  while (!g_stop) {
+    next.tv_nsec += 1000000;
+    if (next.tv_nsec >= 1000000000) next.tv_nsec -= 1000000000, ++next.tv_sec;
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+
+    for (;;) {
+      const ssize_t n = read(master, buffer, sizeof buffer);
+      if (n <= 0) break;
+      head.receive(buffer, static_cast<std::size_t>(n));
+    }
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const double elapsed_s = static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec) - start_s;
+    const auto due = static_cast<uint64_t>(elapsed_s * static_cast<double>(loop_hz));
+    // Catch up after a stall, but never by more than 50 ms at once.
+    const uint64_t limit = static_cast<uint64_t>(loop_hz / 20);
+    if (due > ticks_done + limit) ticks_done = due - limit;
+    while (ticks_done < due) {
+      head.step();
+      ++ticks_done;
+      if (freeze_axis >= 0 && head.time_s() * 1000.0 >= static_cast<double>(freeze_after_ms)) {
+        head.plant(static_cast<int>(freeze_axis)).freeze_encoder();
+        std::fprintf(stderr, "headkit-sim: encoder of axis %ld frozen at %.3f s\n", freeze_axis, head.time_s());
+        freeze_axis = -1;
+      }
+    }
+    const std::vector<uint8_t> out = head.take_transmitted();
+    std::size_t sent = 0;
+    while (sent < out.size()) {
+      const ssize_t n = write(master, out.data() + sent, out.size() - sent);
+      if (n <= 0) break;  // no host reading: drop, as a UART would
+      sent += static_cast<std::size_t>(n);
+    }
+  }
+  close(slave);
+  close(master);
+  return 0;
+}

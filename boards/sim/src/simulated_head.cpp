@@ -1,0 +1,49 @@
+#include "headkit/sim/simulated_head.hpp"
+
+namespace headkit::sim {
+
+SimulatedHead::SimulatedHead(const firmware::HeadConfig& config)
+    : plants_{plant::GearmotorPlant(firmware::altitude_drive()), plant::GearmotorPlant(firmware::azimuth_drive()),
+              plant::GearmotorPlant(firmware::azimuth_drive())},
+      period_us_(1e6 / config.loop_rate_hz),
+      config_(config) {
+  core_ = std::make_unique<firmware::HeadController>(*this, config);
+}
+
+void SimulatedHead::restart_with(int axis, float joint_rad) {
+  plants_[axis].set_angle(joint_rad);
+  core_.reset();
+  core_ = std::make_unique<firmware::HeadController>(*this, config_);
+}
+
+uint32_t SimulatedHead::profile_ns() {
+  return static_cast<uint32_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - epoch_).count());
+}
+
+void SimulatedHead::step() {
+  const float dt = static_cast<float>(period_us_ * 1e-6);
+  for (int i = 0; i < 3; ++i) plants_[i].step(dt, enabled_[i], duty_[i]);
+  time_accumulator_us_ += period_us_;
+  const auto whole = static_cast<uint64_t>(time_accumulator_us_);
+  time_us_ += whole;
+  time_accumulator_us_ -= static_cast<double>(whole);
+  core_->tick();
+}
+
+void SimulatedHead::step_for_ms(uint32_t ms) {
+  const auto ticks = static_cast<uint64_t>(ms * 1000.0 / period_us_ + 0.5);
+  for (uint64_t i = 0; i < ticks; ++i) step();
+}
+
+void SimulatedHead::receive(const uint8_t* bytes, std::size_t size) {
+  for (std::size_t i = 0; i < size; ++i) core_->on_byte(bytes[i]);
+}
+
+std::vector<uint8_t> SimulatedHead::take_transmitted() {
+  std::vector<uint8_t> out;
+  out.swap(tx_);
+  return out;
+}
+
+}  // namespace headkit::sim

@@ -1,0 +1,38 @@
+// The servo loop of one axis: position P -> velocity PI -> torque with model feed-forward,
+// then the torque turned into a bridge voltage that keeps the winding current within the
+// bridge's limit (V = R i + back-EMF), clamped to the supply. The integrator stops and
+// bleeds while the output saturates (anti-windup), so a long saccade does not leave a
+// wound-up integrator to overshoot with.
+#pragma once
+
+#include "headkit/firmware/axis_model.hpp"
+
+namespace headkit::firmware {
+
+struct Reference {
+  float position_rad, velocity_rad_s, acceleration_rad_s2;
+};
+
+struct ControlOutput {
+  float voltage_V;
+  float torque_Nm;    // what the loop asked for, after the current limit
+  bool saturated;
+};
+
+class AxisController {
+ public:
+  void configure(const AxisModel& model, const AxisGains& gains, float dt_s);
+  void set_gains(const AxisGains& gains) { gains_ = gains; }
+  const AxisGains& gains() const { return gains_; }
+  void reset() { integrator_Nm_ = 0.0f; }
+
+  ControlOutput update(const Reference& ref, float position_rad, float velocity_rad_s);
+
+ private:
+  AxisModel model_{};
+  AxisGains gains_{};
+  float dt_s_ = 0;
+  float integrator_Nm_ = 0;
+};
+
+}  // namespace headkit::firmware

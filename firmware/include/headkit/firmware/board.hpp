@@ -1,0 +1,35 @@
+// The little the control core needs of a board: a clock, the encoders, the motor bridges,
+// the serial port, the watchdog and the e-stop input. Each board (boards/*) implements it;
+// the core includes nothing of any board. Called from the control tick, so every method
+// must be quick and must not block.
+#pragma once
+
+#include <stddef.h>
+#include <stdint.h>
+
+namespace headkit::firmware {
+
+class Board {
+ public:
+  // Microseconds since boot, wrapping: stamps frames and times the command watchdog.
+  virtual uint32_t now_us() = 0;
+  // A fine free-running clock in ns, wrapping, to time the control tick (a cycle counter
+  // on a real MCU; under QEMU -icount shift=0 one ns is one instruction).
+  virtual uint32_t profile_ns() = 0;
+  // The quadrature count of an axis's motor encoder.
+  virtual int32_t encoder_counts(int axis) = 0;
+  // Drives an axis's H-bridge at a duty in [-1, 1] (sign: direction), or switches the
+  // bridge off (coasting) when `enabled` is false.
+  virtual void set_motor(int axis, bool enabled, float duty) = 0;
+  // Queues bytes for the serial port (never blocks; a board drops what does not fit and
+  // says so in its counters).
+  virtual void serial_write(const uint8_t* bytes, size_t size) = 0;
+  virtual void kick_watchdog() = 0;
+  // The emergency-stop input (true: stop now).
+  virtual bool estop_input() = 0;
+
+ protected:
+  ~Board() = default;
+};
+
+}  // namespace headkit::firmware

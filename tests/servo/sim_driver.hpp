@@ -1,0 +1,112 @@
+// A host for the simulated head inside the test process: frames commands and setpoints as
+// the real host does, steps simulated time, and decodes what the firmware sends (acks,
+// naks, telemetry, fault reports). No threads, no pty: exact and fast.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "headkit/protocol/frame.hpp"
+#include "headkit/protocol/messages.hpp"
+#include "headkit/protocol/reliability.hpp"
+#include "headkit/sim/simulated_head.hpp"
+
+namespace headkit::servo_test {
+
+using namespace protocol;
+
+inline int32_t steps_of_deg(double deg) { return static_cast<int32_t>(deg / 360.0 * 4294967296.0); }
+inline double deg_of_rad(double rad) { return rad * 180.0 / 3.14159265358979323846; }
+
+class SimDriver {
+ public:
+  explicit SimDriver(const firmware::HeadConfig& config = firmware::default_head_config("sim")) : head(config) {}
+
+  sim::SimulatedHead head;
+  std::vector<FaultReport> faults;
+  std::vector<Telemetry> telemetry;
+  Nak last_nak{};
+
+  // Sends a command, runs one tick, and says whether it was acknowledged.
+  template <class M>
+  bool command(const M& m, uint8_t flags = 0) {
+    send(m, command_sequence_++, flags);
+    head.step();
+    return drain() == Ack::kId;
+  }
+  bool handshake(uint32_t schema = kSchemaHash) {
+    IdentifyRequest r;
+    r.host_schema_hash = schema;
+    send(r, command_sequence_++, kFlagSync);
+    head.step();
+    drain();
+    return true;
+  }
+  template <class M>
+  void setpoint(const M& m) {
+    send(m, setpoint_sequence_++, 0);
+  }
+  void raw(const std::vector<uint8_t>& bytes) { head.receive(bytes.data(), bytes.size()); }
+  void run_ms(double ms) {
+    const int ticks = static_cast<int>(ms * head.core().config().loop_rate_hz / 1000.0 + 0.5);
+    for (int i = 0; i < ticks; ++i) {
+      head.step();
+      if ((i & 15) == 0) drain();
+    }
+    drain();
+  }
+  bool enable_all() {
+    Enable e;
+    e.axis_mask = 7;
+    return command(e);
+  }
+  void saccade(double alt_deg, double azl_deg, double azr_deg) {
+    AxisTargets t;
+    t.angle[0] = steps_of_deg(alt_deg);
+    t.angle[1] = steps_of_deg(azl_deg);
+    t.angle[2] = steps_of_deg(azr_deg);
+    setpoint(t);
+  }
+
+  // Decodes what the firmware sent; returns the id of the last reply (ack/nak), or 0.
+  uint8_t drain() {
+    uint8_t last = 0;
+    for (uint8_t b : head.take_transmitted()) {
+      if (!decoder_.push(b)) continue;
+      const uint8_t id = decoder_.header().message_id;
+      if (id == Ack::kId) last = id;
+      if (id == Nak::kId) {
+        Nak k;
+        if (decode_payload(decoder_.payload(), decoder_.payload_size(), k) == DecodeError::none &&
+            k.reason != static_cast<uint8_t>(NakReason::resend)) {
+          last_nak = k;
+          last = id;
+        }
+      }
+      if (id == FaultReport::kId) {
+        FaultReport r;
+        if (decode_payload(decoder_.payload(), decoder_.payload_size(), r) == DecodeError::none) faults.push_back(r);
+      }
+      if (id == Telemetry::kId) {
+        Telemetry t;
+        if (decode_payload(decoder_.payload(), decoder_.payload_size(), t) == DecodeError::none) telemetry.push_back(t);
+      }
+    }
+    return last;
+  }
+
+ private:
+  template <class M>
+  void send(const M& m, uint16_t sequence, uint8_t flags) {
+    uint8_t payload[kMaxPayloadSize], wire[kMaxWireSize];
+    const std::size_t n = encode_payload(m, payload);
+    const std::size_t w = encode_frame({kProtocolVersion, M::kId, sequence, flags, head.now_us()}, payload, n, wire,
+                                       sizeof wire);
+    head.receive(wire, w);
+  }
+  FrameDecoder decoder_;
+  uint16_t command_sequence_ = 1, setpoint_sequence_ = 1;
+};
+
+}  // namespace headkit::servo_test

@@ -1,0 +1,222 @@
+// The supervisor's faults, each with the expectation: link lost mid-saccade ->
+// controlled stop within the watchdog time; a target beyond a limit -> refused, never
+// driven; an encoder stuck -> fault, motors off, reported; garbage during motion -> the
+// motion unchanged and the garbage counted; another schema -> the motors stay off; a
+// stall and the e-stop input -> motors off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "sim_driver.hpp"
+
+namespace headkit::servo_test {
+namespace {
+
+bool has_fault(SimDriver& d, FaultCode code) {
+  for (const auto& f : d.faults) {
+    if (f.code == static_cast<uint8_t>(code)) return true;
+  }
+  return false;
+}
+
+bool all_off(SimDriver& d) {
+  for (int a = 0; a < 3; ++a) {
+    if (d.head.plant(a).current_A() != 0.0f) return false;
+  }
+  return true;
+}
+
+TEST(Supervisor, LinkLostMidSaccadeStopsUnderControlWithinTheWatchdogTime) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  // A slow saccade (60 deg/s) so the link can die in the middle of it.
+  SetTrajectory slow;
+  slow.axis = 1;
+  slow.max_velocity = static_cast<int32_t>(60.0 / 360.0 * 4294967296.0 / 1000.0);
+  slow.max_acceleration = static_cast<int32_t>(2000.0 / 360.0 * 4294967296.0 / 1e6);
+  ASSERT_TRUE(d.command(slow));
+  d.saccade(0, 30, 0);  // the host's last frame
+  const double sent_s = d.head.time_s();
+  d.run_ms(100);
+  ASSERT_EQ(d.head.core().state(1), AxisState::moving);
+  // Then silence. The watchdog must stop the axis, decelerating at the trajectory's
+  // limit (60 deg/s at 2000 deg/s^2: 30 ms), long before it would reach 30 deg.
+  const uint32_t watchdog_ms = d.head.core().config().watchdog_ms;
+  double rest_s = -1;
+  for (int i = 0; i < 5000 && rest_s < 0; ++i) {
+    d.head.step();
+    if (d.head.core().state(1) == AxisState::holding) rest_s = d.head.time_s();
+  }
+  d.drain();
+  ASSERT_GT(rest_s, 0);
+  EXPECT_TRUE(has_fault(d, FaultCode::watchdog));
+  EXPECT_GE((rest_s - sent_s) * 1e3, watchdog_ms);
+  EXPECT_LE((rest_s - sent_s) * 1e3, watchdog_ms + 35.0);
+  d.run_ms(20);
+  EXPECT_LT(std::fabs(d.head.plant(1).load_velocity_rad_s()), 0.01);
+  const double stopped_at = deg_of_rad(d.head.plant(1).load_angle_rad());
+  EXPECT_GT(stopped_at, 12.0);  // ~60 deg/s for 0.25 s, then the stop
+  EXPECT_LT(stopped_at, 18.0);
+  d.run_ms(500);                // and stays there, enabled, holding
+  EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), stopped_at, 0.02);
+}
+
+TEST(Supervisor, ATargetBeyondASoftLimitIsRefusedAndNeverDriven) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  d.saccade(0, 10, 0);
+  d.run_ms(100);
+  d.faults.clear();
+  d.saccade(0, 41, -5);  // az_left's limit is 40 deg: the whole setpoint is refused
+  d.run_ms(100);
+  ASSERT_TRUE(has_fault(d, FaultCode::target_rejected));
+  EXPECT_EQ(d.faults.back().axis, 1);
+  EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), 10.0, 0.05);
+  EXPECT_NEAR(deg_of_rad(d.head.plant(2).load_angle_rad()), 0.0, 0.05);
+  // Narrowed limits are enforced too, and cannot be widened past the board's.
+  SetLimits narrow;
+  narrow.axis = 2;
+  narrow.min_angle = steps_of_deg(-5);
+  narrow.max_angle = steps_of_deg(5);
+  narrow.max_velocity = static_cast<int32_t>(300.0 / 360.0 * 4294967296.0 / 1000.0);
+  narrow.max_acceleration = static_cast<int32_t>(10000.0 / 360.0 * 4294967296.0 / 1e6);
+  ASSERT_TRUE(d.command(narrow));
+  d.saccade(0, 10, 6);
+  d.run_ms(100);
+  EXPECT_NEAR(deg_of_rad(d.head.plant(2).load_angle_rad()), 0.0, 0.05);
+  SetLimits wide = narrow;
+  wide.max_angle = steps_of_deg(50);
+  EXPECT_FALSE(d.command(wide));
+  EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::beyond_limits));
+}
+
+TEST(Supervisor, AStuckEncoderFaultsAndSwitchesEveryMotorOff) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  TelemetryRequest tr;
+  tr.rate_hz = 1000;
+  ASSERT_TRUE(d.command(tr));
+  d.head.plant(0).freeze_encoder();
+  d.saccade(15, 0, 0);
+  d.run_ms(200);
+  ASSERT_TRUE(has_fault(d, FaultCode::encoder));
+  EXPECT_EQ(d.faults.front().axis, 0);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(d.head.core().state(a), AxisState::fault);
+  EXPECT_TRUE(all_off(d));
+  ASSERT_FALSE(d.telemetry.empty());
+  EXPECT_TRUE(d.telemetry.back().faults & fault_bit(FaultCode::encoder));
+  // The motors stay off: setpoints are ignored until an enable clears the fault.
+  d.saccade(0, 10, 10);
+  d.run_ms(50);
+  EXPECT_TRUE(all_off(d));
+}
+
+TEST(Supervisor, AStallFaultsWhenTheAxisCannotFollow) {
+  // The plant's bridge gives a tenth of the current the firmware's model expects: the
+  // axis crawls, the following error grows past 3 deg and stays there.
+  SimDriver d;
+  auto weak = firmware::azimuth_drive();
+  weak.current_limit_A = 0.1f;
+  d.head.plant(1) = plant::GearmotorPlant(weak);
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  d.saccade(0, 30, 0);
+  d.run_ms(400);
+  EXPECT_TRUE(has_fault(d, FaultCode::stall));
+  EXPECT_TRUE(all_off(d));
+}
+
+TEST(Supervisor, GarbageOnTheLineDuringMotionLeavesTheMotionUnchangedAndIsCounted) {
+  // The same saccade twice, once with bursts of random bytes between frames: the camera's
+  // path must be identical, and the garbage must show in the receive counters.
+  auto run = [](bool garbage, uint32_t* errors) {
+    SimDriver d;
+    d.handshake();
+    EXPECT_TRUE(d.enable_all());
+    TelemetryRequest tr;
+    tr.rate_hz = 500;
+    EXPECT_TRUE(d.command(tr));
+    d.saccade(-8, 12, -15);
+    std::mt19937 rng(3);
+    std::vector<float> path;
+    for (int i = 0; i < 800; ++i) {
+      if (garbage && i % 20 == 0) {
+        std::vector<uint8_t> junk(37);
+        for (auto& b : junk) b = static_cast<uint8_t>(rng());
+        junk.push_back(0);  // ends the false frame, as line noise eventually does
+        d.raw(junk);
+      }
+      d.head.step();
+      for (int a = 0; a < 3; ++a) path.push_back(d.head.plant(a).load_angle_rad());
+      d.drain();
+    }
+    *errors = 0;
+    for (const auto& t : d.telemetry) *errors += t.rx_errors;
+    return path;
+  };
+  uint32_t clean_errors = 0, noisy_errors = 0;
+  const auto clean = run(false, &clean_errors);
+  const auto noisy = run(true, &noisy_errors);
+  EXPECT_EQ(clean, noisy);
+  EXPECT_EQ(clean_errors, 0u);
+  EXPECT_GE(noisy_errors, 35u);  // 40 bursts; a burst may hold several false frames
+}
+
+TEST(Supervisor, AHostOfAnotherSchemaCannotEnableTheMotors) {
+  SimDriver d;
+  d.handshake(kSchemaHash ^ 0x1234u);
+  EXPECT_FALSE(d.enable_all());
+  EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::schema_mismatch));
+  d.saccade(10, 10, 10);
+  d.run_ms(100);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(d.head.core().state(a), AxisState::disabled);
+  EXPECT_TRUE(all_off(d));
+  EXPECT_NEAR(deg_of_rad(d.head.plant(0).load_angle_rad()), 0.0, 1e-6);
+}
+
+TEST(Supervisor, TheEStopInputSwitchesEverythingOffUntilReleasedAndReEnabled) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  d.saccade(10, 10, 10);
+  d.run_ms(10);
+  d.head.set_estop(true);
+  d.run_ms(1);
+  EXPECT_TRUE(all_off(d));
+  EXPECT_TRUE(has_fault(d, FaultCode::estop));
+  EXPECT_FALSE(d.enable_all());
+  EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::faulted));
+  d.head.set_estop(false);
+  EXPECT_TRUE(d.enable_all());
+  EXPECT_EQ(d.head.core().state(0), AxisState::holding);
+  EXPECT_EQ(d.head.core().faults() & fault_bit(FaultCode::estop), 0);
+}
+
+TEST(Supervisor, APixelTargetIsCentredThroughTheSharedFixedPointCode) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  d.run_ms(10);
+  FixationTarget f;
+  f.eye = 1;
+  f.pixel_x = static_cast<int32_t>(300.0 * 65536);  // 45 px right of the centre (255)
+  f.pixel_y = static_cast<int32_t>(200.0 * 65536);  // 55 px up
+  fx::Angle alt, az;
+  fx::centre_pixel(fx::Camera::report(), fx::Angle{static_cast<uint32_t>(steps_of_deg(deg_of_rad(d.head.core().position_rad(0))))},
+                   fx::Angle{static_cast<uint32_t>(steps_of_deg(deg_of_rad(d.head.core().position_rad(2))))},
+                   {fx::Pixels::from_raw(f.pixel_x), fx::Pixels::from_raw(f.pixel_y)}, alt, az);
+  d.setpoint(f);
+  d.run_ms(100);
+  EXPECT_NEAR(deg_of_rad(d.head.plant(0).load_angle_rad()), alt.to_degrees(), 0.02);
+  EXPECT_NEAR(deg_of_rad(d.head.plant(2).load_angle_rad()), az.to_degrees(), 0.02);
+  EXPECT_GT(az.to_degrees(), 2.0);   // right of centre: the eye turns right
+  EXPECT_GT(alt.to_degrees(), 2.0);  // above it: the head tilts up
+  EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), 0.0, 0.02);  // the other eye stays
+}
+
+}  // namespace
+}  // namespace headkit::servo_test
