@@ -18,6 +18,10 @@ struct SysTick {
 SysTick& systick() { return *reinterpret_cast<SysTick*>(0xE000E010u); }
 
 volatile uint32_t g_systick_wraps = 0;
+uint32_t g_systick_reload = 0x00FFFFFFu;
+
+volatile uint8_t g_rx_ring[1024];
+volatile uint32_t g_rx_head = 0, g_rx_tail = 0, g_rx_overruns = 0;
 
 }  // namespace
 
@@ -54,6 +58,7 @@ void uart_write_hex(uint64_t v, int digits) {
 
 void ticks_start() {
   g_systick_wraps = 0;
+  g_systick_reload = 0x00FFFFFFu;
   systick().rvr = 0x00FFFFFFu;
   systick().cvr = 0;
   systick().csr = 0x7;  // enable, interrupt, processor clock
@@ -70,7 +75,41 @@ uint64_t ticks_now() {
     wraps = g_systick_wraps;
     count = systick().cvr;
   } while (wraps != g_systick_wraps);
-  return uint64_t{wraps} * 0x01000000u + (0x00FFFFFFu - count);
+  return uint64_t{wraps} * (uint64_t{g_systick_reload} + 1) + (g_systick_reload - count);
+}
+
+void periodic_start(uint32_t hz) {
+  g_systick_wraps = 0;
+  g_systick_reload = kSysTickHz / hz - 1;
+  systick().rvr = g_systick_reload;
+  systick().cvr = 0;
+  systick().csr = 0x7;
+}
+
+uint32_t periods() { return g_systick_wraps; }
+
+void uart_rx_interrupt_enable() {
+  uart0().ctrl = 0x3u | 0x8u;  // TX, RX, RX interrupt
+  volatile uint32_t& nvic_iser0 = *reinterpret_cast<volatile uint32_t*>(0xE000E100u);
+  nvic_iser0 = 1u;  // IRQ 0: UART0 RX
+}
+
+bool uart_read(uint8_t& byte) {
+  const uint32_t tail = g_rx_tail;
+  if (tail == g_rx_head) return false;
+  byte = g_rx_ring[tail % sizeof g_rx_ring];
+  g_rx_tail = tail + 1;
+  return true;
+}
+
+uint32_t uart_rx_overruns() { return g_rx_overruns; }
+
+bool uart_try_write(uint8_t byte) {
+  for (int spins = 0; uart0().state & 1u; ++spins) {
+    if (spins > 10000) return false;
+  }
+  uart0().data = byte;
+  return true;
 }
 
 [[noreturn]] void exit(int status) {
@@ -84,5 +123,19 @@ uint64_t ticks_now() {
 }
 
 extern "C" void headkit_systick_handler() { g_systick_wraps = g_systick_wraps + 1; }
+
+extern "C" void headkit_uart0_rx_handler() {
+  while (uart0().state & 2u) {
+    const uint8_t b = static_cast<uint8_t>(uart0().data);
+    const uint32_t head = g_rx_head;
+    if (head - g_rx_tail < sizeof g_rx_ring) {
+      g_rx_ring[head % sizeof g_rx_ring] = b;
+      g_rx_head = head + 1;
+    } else {
+      g_rx_overruns = g_rx_overruns + 1;
+    }
+  }
+  uart0().intstatus = 2u;  // clear the RX interrupt
+}
 
 }  // namespace headkit::board

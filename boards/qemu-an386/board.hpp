@@ -17,6 +17,23 @@ void uart_write_hex(uint64_t v, int digits);
 void ticks_start();
 uint64_t ticks_now();
 inline constexpr uint32_t kInstructionsPerTick = 40;
+inline constexpr uint32_t kSysTickHz = 25000000;
+
+// SysTick as a periodic interrupt at `hz` instead: periods() counts them; ticks_now() stays
+// valid (40 ns ticks).
+void periodic_start(uint32_t hz);
+uint32_t periods();
+
+// UART0 receive by interrupt into a 1 KiB ring (the UART itself holds one byte); false
+// when nothing is waiting.
+void uart_rx_interrupt_enable();
+bool uart_read(uint8_t& byte);
+uint32_t uart_rx_overruns();
+// Writes without waiting forever: false if the UART stayed full (no one is reading).
+bool uart_try_write(uint8_t byte);
+
+// Sleeps until the next interrupt.
+inline void wait_for_interrupt() { __asm__ volatile("wfi"); }
 
 // Ends the QEMU run with this exit status (semihosting SYS_EXIT_EXTENDED).
 [[noreturn]] void exit(int status);

@@ -10,6 +10,7 @@ extern void (*__init_array_start[])();
 extern void (*__init_array_end[])();
 int main();
 void headkit_systick_handler();
+void headkit_uart0_rx_handler();
 
 [[noreturn]] void headkit_reset() {
   const uint32_t* src = &__data_load;
@@ -30,8 +31,9 @@ void headkit_systick_handler();
   headkit::board::exit(99);
 }
 
-// Cortex-M vector table: initial SP, then handlers; SysTick is entry 15.
-__attribute__((section(".vectors"), used)) const void* const headkit_vectors[16] = {
+// Cortex-M vector table: initial SP, then handlers; SysTick is entry 15, then the
+// external interrupts (IRQ 0: UART0 RX, IRQ 1: UART0 TX).
+__attribute__((section(".vectors"), used)) const void* const headkit_vectors[18] = {
     &__stack_top,
     reinterpret_cast<const void*>(&headkit_reset),
     reinterpret_cast<const void*>(&headkit_fault),  // NMI
@@ -45,5 +47,7 @@ __attribute__((section(".vectors"), used)) const void* const headkit_vectors[16]
     nullptr,
     reinterpret_cast<const void*>(&headkit_fault),  // PendSV
     reinterpret_cast<const void*>(&headkit_systick_handler),
+    reinterpret_cast<const void*>(&headkit_uart0_rx_handler),
+    reinterpret_cast<const void*>(&headkit_fault),  // UART0 TX: never enabled
 };
 }

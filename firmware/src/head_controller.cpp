@@ -67,6 +67,7 @@ bool HeadController::enabled(const Axis& a) const {
 void HeadController::tick() {
   const uint32_t start_ns = board_.profile_ns();
   const uint32_t now = board_.now_us();
+  endpoint_.set_now(now);
   board_.kick_watchdog();
   ++tick_count_;
 
@@ -313,7 +314,10 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
     }
   }
   const bool pursuit = (t.flags & AxisTargets::kHasVelocity) != 0;
-  const uint32_t t0 = (t.flags & AxisTargets::kHasApplyTime) ? t.apply_at_us : rx_time_us;
+  // An apply-at time is 24 bits of MCU time, as frame stamps are: nearest to now.
+  const uint32_t t0 = (t.flags & AxisTargets::kHasApplyTime)
+                          ? rx_time_us + static_cast<uint32_t>(static_cast<int32_t>((t.apply_at_us - rx_time_us) << 8) >> 8)
+                          : rx_time_us;
   for (int i = 0; i < kAxisCount; ++i) {
     Axis& a = axes_[i];
     if (!enabled(a)) continue;

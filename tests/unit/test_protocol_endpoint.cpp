@@ -199,5 +199,22 @@ TEST(FirmwareEndpoint, OnlyTheNewestSetpointIsApplied) {
   EXPECT_EQ(f.handler.last_angle, 8);
 }
 
+TEST(FirmwareEndpoint, ANewSessionsSetpointsCountAfresh) {
+  // A second host process starts its setpoints at 0 again: after its handshake they must
+  // not be taken for stale ones of the first session.
+  Fixture f;
+  f.handshake(kSchemaHash);
+  AxisTargets t;
+  t.angle[0] = 7;
+  f.send(t, 500);
+  f.handshake(kSchemaHash);
+  t.angle[0] = 9;
+  f.send(t, 0);
+  EXPECT_EQ(f.handler.last_angle, 9);
+  t.angle[0] = 1;
+  f.send(t, 0);  // but within a session the filter still holds
+  EXPECT_EQ(f.handler.last_angle, 9);
+}
+
 }  // namespace
 }  // namespace headkit::protocol

@@ -168,7 +168,7 @@ TEST(ProtocolMessages, TheSchemaHashNoticesAChangedField) {
 
 TEST(ProtocolMessages, PayloadSizesAreThoseOfTheFields) {
   EXPECT_EQ(payload_size<StatsRequest>(), 0u);
-  EXPECT_EQ(payload_size<IdentifyRequest>(), 4u);
+  EXPECT_EQ(payload_size<IdentifyRequest>(), 8u);
   EXPECT_EQ(payload_size<AxisTargets>(), 3u * 4 + 3 * 4 + 1 + 4);
   EXPECT_EQ(payload_size<Telemetry>(), 33u);  // 3 x (4 + 2 + 2 + 1 + 1) + 2 + 1
   EXPECT_EQ(payload_size<DebugText>(), 200u);

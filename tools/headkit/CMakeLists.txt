@@ -3,8 +3,10 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp)
+add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp
+               commands_device.cpp device_process.cpp servo_bench.cpp)
 set_target_properties(headkit_cli PROPERTIES OUTPUT_NAME headkit)
-target_link_libraries(headkit_cli PRIVATE headkit::host CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The servo bench compares with the plant model's own time-optimal bound (boards/plant).
+target_link_libraries(headkit_cli PRIVATE headkit::host headkit_plant CLI11::CLI11 nlohmann_json::nlohmann_json)
 headkit_strict(headkit_cli)
 install(TARGETS headkit_cli RUNTIME DESTINATION bin)

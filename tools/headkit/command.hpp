@@ -12,6 +12,7 @@ namespace headkit::cli {
 
 struct Context {
   bool json = false;
+  std::string port;  // --port: the head's serial port or pty
   // Prints the JSON document with --json, else the text.
   void emit(const Json& document, const std::string& text) const {
     if (json) {
@@ -26,6 +27,7 @@ struct Context {
 void add_kinematics_commands(CLI::App& app, Context& ctx);
 void add_vision_commands(CLI::App& app, Context& ctx);
 void add_demo_command(CLI::App& app, Context& ctx);
+void add_device_commands(CLI::App& app, Context& ctx);
 
 // Tolerances for matrices typed or pasted on the command line (printed to 6 decimals).
 inline constexpr double kTypedRotationTolerance = 1e-5;

@@ -49,15 +49,24 @@ int main(int argc, char** argv) {
   app.fallthrough();
   headkit::cli::Context ctx;
   app.add_flag("--json", ctx.json, "print one JSON document (the scripting contract) instead of text");
+  app.add_option("--port", ctx.port, "the head's serial port or pseudo-terminal (device commands)");
 
   headkit::cli::add_kinematics_commands(app, ctx);
   headkit::cli::add_vision_commands(app, ctx);
   headkit::cli::add_demo_command(app, ctx);
+  headkit::cli::add_device_commands(app, ctx);
 
   // CLI11 would only say "a subcommand is required"; name the word it did not know.
   for (int i = 1; i < argc; ++i) {
     const std::string word = argv[i];
-    if (word.empty() || word[0] == '-') continue;
+    if (word.empty() || word[0] == '-') {
+      // A global option's value is not a command word.
+      const CLI::Option* option = word.rfind("--", 0) == 0 && word.find('=') == std::string::npos
+                                      ? app.get_option_no_throw(word)
+                                      : nullptr;
+      if (option != nullptr && option->get_expected_min() > 0) ++i;
+      continue;
+    }
     const auto known = app.get_subcommands([&word](const CLI::App* sub) { return sub->get_name() == word; });
     if (known.empty()) {
       std::cerr << "headkit: unknown command '" << word << "' (headkit --help lists them)\n";

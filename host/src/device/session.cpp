@@ -1,5 +1,7 @@
 #include "headkit/device/session.hpp"
 
+#include <random>
+
 #include <sstream>
 
 namespace headkit::device {
@@ -48,7 +50,11 @@ void Session::start(std::unique_ptr<Transport> transport) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     // A new first sequence each session, so a late sync from an old one is not this one's.
-    sender_ = std::make_unique<Sender>(1000, static_cast<uint16_t>(now_us() * 2654435761u >> 7));
+    // (Processes started back to back see the same now_us(), so the entropy comes from
+    // random_device; the nonce tells the firmware this is a new session regardless.)
+    std::random_device entropy;
+    sender_ = std::make_unique<Sender>(1000, static_cast<uint16_t>(entropy()));
+    session_nonce_ = entropy();
     pending_.clear();
     decoder_ = FrameDecoder();
     identified_ = schema_reported_ = false;
@@ -74,6 +80,7 @@ void Session::reconnect() {
 void Session::handshake() {
   IdentifyRequest hello;
   hello.host_schema_hash = options_.host_schema_hash;
+  hello.session_nonce = session_nonce_;
   uint8_t payload[kMaxPayloadSize];
   const std::size_t hello_size = encode_payload(hello, payload);
   run_command(IdentifyRequest::kId, IdentifyRequest::kName, payload, hello_size, true);
@@ -251,8 +258,18 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
       }
       return;
     }
+    case Stats::kId:
+      decode_payload(payload, size, stats_);  // it precedes the ack of its request
+      return;
+    case FaultReport::kId: {
+      FaultReport r;
+      if (decode_payload(payload, size, r) != DecodeError::none) return;
+      if (fault_reports_.size() >= 256) fault_reports_.erase(fault_reports_.begin());
+      fault_reports_.push_back(r);
+      return;
+    }
     default:
-      return;  // stats, faults and debug text: not consumed here yet
+      return;  // debug text: not consumed here yet
   }
 }
 
@@ -264,6 +281,19 @@ void Session::subscribe_telemetry(uint16_t rate_hz, TelemetryHandler handler) {
   TelemetryRequest r;
   r.rate_hz = rate_hz;
   command(r);
+}
+
+Stats Session::request_stats() {
+  command(StatsRequest{});
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+std::vector<FaultReport> Session::take_fault_reports() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<FaultReport> out;
+  out.swap(fault_reports_);
+  return out;
 }
 
 uint32_t Session::telemetry_received() const {

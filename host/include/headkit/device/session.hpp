@@ -14,6 +14,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "headkit/device/clock_sync.hpp"
 #include "headkit/device/transport.hpp"
@@ -71,7 +72,7 @@ class Session {
   template <class M>
   void command(const M& message) {
     static_assert(M::kTraffic == protocol::Traffic::command, "command() takes commands");
-    uint8_t payload[protocol::kMaxPayloadSize];
+    uint8_t payload[protocol::kMaxPayloadSize] = {};  // zeroed: an empty message encodes nothing
     run_command(M::kId, M::kName, payload, protocol::encode_payload(message, payload));
   }
   void enable(uint8_t axis_mask);
@@ -89,7 +90,15 @@ class Session {
   uint32_t telemetry_received() const;
   uint32_t telemetry_lost() const;
 
+  // Asks the firmware for its stats (loop time, load, link counters) and returns them.
+  protocol::Stats request_stats();
+  // The fault reports received since the last call (oldest first; at most 256 kept).
+  std::vector<protocol::FaultReport> take_fault_reports();
+
   ClockSync clock() const;
+  // The session's own clock (us since it opened): the time base of telemetry handlers and
+  // of clock().mcu_at().
+  int64_t host_time_us() const { return now_us(); }
   bool connected() const { return !lost_; }
   std::string last_error() const;
   uint32_t retransmissions() const;
@@ -137,8 +146,11 @@ class Session {
   std::string error_;
   ClockSync clock_;
   protocol::LossCounter telemetry_loss_;
+  protocol::Stats stats_;
+  std::vector<protocol::FaultReport> fault_reports_;
   TelemetryHandler telemetry_handler_;
   std::atomic<uint16_t> setpoint_sequence_{0};
+  uint32_t session_nonce_ = 0;
   Clock::time_point epoch_ = Clock::now();
 };
 

@@ -31,6 +31,9 @@ class FirmwareEndpoint {
     if (rx_.push(byte)) on_frame();
   }
 
+  // The MCU clock for frames sent outside on_byte (telemetry, events): call each tick.
+  void set_now(uint32_t now_us) { now_us_ = now_us; }
+
   // Sends a telemetry or event message (its own sequence space each).
   template <class M>
   void send(const M& m) {
@@ -155,8 +158,21 @@ class FirmwareEndpoint {
       return;
     }
     if (traffic != Traffic::command) return;  // replies and telemetry are the firmware's to send
+    if ((h.flags & kFlagSync) && h.message_id == IdentifyRequest::kId) {
+      IdentifyRequest r;
+      if (decode_payload(rx_.payload(), rx_.payload_size(), r) == DecodeError::none &&
+          (!has_session_nonce_ || r.session_nonce != session_nonce_)) {
+        commands_.end_session();
+        has_session_nonce_ = true;
+        session_nonce_ = r.session_nonce;
+      }
+    }
     switch (commands_.classify(h.sequence, h.flags)) {
       case Receiver::Verdict::execute:
+        if (h.flags & kFlagSync) {  // a new session: its setpoints start their own count
+          axis_setpoints_.restart();
+          fixation_setpoints_.restart();
+        }
         run_command(h.sequence, h.message_id, rx_.payload(), rx_.payload_size());
         while (const auto* held = commands_.next_held()) {
           run_command(held->sequence, held->message_id, held->payload, held->size);
@@ -207,6 +223,8 @@ class FirmwareEndpoint {
   Receiver commands_;
   SetpointFilter axis_setpoints_, fixation_setpoints_;
   bool host_schema_ok_ = false;
+  bool has_session_nonce_ = false;
+  uint32_t session_nonce_ = 0;
   uint32_t now_us_ = 0;
   uint16_t reply_sequence_ = 0, telemetry_sequence_ = 0, event_sequence_ = 0;
   uint32_t naks_sent_ = 0;

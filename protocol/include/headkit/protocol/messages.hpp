@@ -33,7 +33,13 @@ enum class Traffic : uint8_t {
 struct IdentifyRequest {
   HEADKIT_MESSAGE(0x01, "identify_request", command)
   uint32_t host_schema_hash = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("host_schema_hash", s.host_schema_hash); }
+  // Random per session: a sync with another nonce starts a new session even if its
+  // sequence happens to equal the last session's (a retransmitted sync keeps its nonce).
+  uint32_t session_nonce = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("host_schema_hash", s.host_schema_hash);
+    v.field("session_nonce", s.session_nonce);
+  }
   constexpr bool valid() const { return true; }
 };
 
@@ -74,7 +80,9 @@ struct AxisTargets {
   int32_t angle[kAxes] = {};
   int32_t velocity[kAxes] = {};  // feed-forward, when kHasVelocity
   uint8_t flags = 0;
-  uint32_t apply_at_us = 0;      // MCU time, when kHasApplyTime
+  // When kHasApplyTime: the MCU time (its low 24 bits, as in frame headers; within 8 s
+  // of now) at which angle holds; with kHasVelocity the firmware extrapolates from there.
+  uint32_t apply_at_us = 0;
   template <class S, class V> static constexpr void fields(S& s, V& v) {
     v.field("angle", s.angle);
     v.field("velocity", s.velocity);

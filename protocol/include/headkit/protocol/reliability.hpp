@@ -36,6 +36,8 @@ class SetpointFilter {
     return true;
   }
   uint32_t stale() const { return stale_; }
+  // A new session numbers its setpoints afresh.
+  void restart() { has_last_ = false; }
 
  private:
   bool has_last_ = false;
@@ -114,6 +116,9 @@ class CommandReceiver {
 
   // The sequence it waits for: what an out-of-order arrival asks the sender to resend.
   uint16_t expected() const { return next_; }
+
+  // The next sync starts a new session whatever its sequence (the host says it is new).
+  void end_session() { synced_ = false; }
 
   Verdict classify(uint16_t sequence, uint8_t flags) {
     // A sync starts a session, unless it is a retransmission of the sync that started

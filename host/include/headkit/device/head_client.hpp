@@ -1,0 +1,104 @@
+// The head as a vision program sees it: status in degrees, moves that are checked against
+// the firmware's soft limits before anything is sent, waiting for a move to settle, smooth
+// pursuit targets on the MCU's clock, and a telemetry recorder. Built on Session (one I/O
+// thread); degrees at this interface, as everywhere users type or read angles.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "headkit/device/session.hpp"
+#include "headkit/protocol/head_state.hpp"
+
+namespace headkit::device {
+
+inline constexpr int kHeadAxes = 3;
+using AxisAngles_deg = std::array<double, kHeadAxes>;  // alt, az_left, az_right
+
+struct AxisStatus {
+  std::string name;
+  double position_deg = 0, velocity_dps = 0, following_error_deg = 0;
+  int effort_percent = 0;
+  protocol::AxisState state = protocol::AxisState::disabled;
+};
+
+struct HeadStatus {
+  std::string firmware, board;
+  int protocol_version = 0;
+  uint32_t loop_rate_hz = 0;
+  std::array<AxisStatus, kHeadAxes> axes;
+  std::vector<std::string> faults;  // names of the fault flags set
+  double host_time_us = 0;          // of the telemetry frame it came from
+};
+
+struct TelemetrySample {
+  double host_time_us;
+  protocol::Telemetry telemetry;
+};
+
+struct MoveResult {
+  HeadStatus final;
+  double settle_ms;  // from sending the target to the last frame outside the tolerance
+};
+
+// Joint angle <-> the wire's binary-angle steps.
+int32_t steps_of_deg(double deg);
+double deg_of_steps(int32_t steps);
+
+class HeadClient {
+ public:
+  // Opens the port, handshakes and starts telemetry at `telemetry_hz`.
+  static std::unique_ptr<HeadClient> open(const std::string& port, uint16_t telemetry_hz = 1000,
+                                          const SessionOptions& options = {});
+  HeadClient(std::unique_ptr<Session> session, uint16_t telemetry_hz);
+  ~HeadClient() { session_.reset(); }  // stops the I/O thread before what its handler uses goes
+  HeadClient(const HeadClient&) = delete;
+  HeadClient& operator=(const HeadClient&) = delete;
+
+  Session& session() { return *session_; }
+  // The soft limits the firmware reported, in degrees.
+  double min_deg(int axis) const;
+  double max_deg(int axis) const;
+
+  // The head now, from a telemetry frame received after this call (DeviceTimeout if none
+  // arrives within a second).
+  HeadStatus status();
+  void enable(uint8_t axis_mask = 7) { session_->enable(axis_mask); }
+  void disable(uint8_t axis_mask = 7);
+  void estop();
+
+  // A saccade to these angles. InvalidArgument (naming the axis, the value and the limits)
+  // if any is not finite or beyond a soft limit: nothing is sent then.
+  void move_to(const AxisAngles_deg& target);
+  // Waits until every axis holds within tolerance of the last move's target; throws
+  // DeviceTimeout (naming the axes still off) or Error on a fault.
+  MoveResult wait_settled(double tolerance_deg = 0.05, std::chrono::milliseconds timeout = std::chrono::seconds(3));
+  // A pursuit target: where the axes are at host time `at_host_us` and how fast they move.
+  void track(const AxisAngles_deg& position, const AxisAngles_deg& velocity_dps, double at_host_us);
+
+  // Records every telemetry frame until stop_recording().
+  void start_recording();
+  std::vector<TelemetrySample> stop_recording();
+
+ private:
+  void check_target(const AxisAngles_deg& target) const;
+  HeadStatus status_of(const TelemetrySample& s) const;
+
+  std::unique_ptr<Session> session_;
+  mutable std::mutex mutex_;
+  std::condition_variable fresh_;
+  TelemetrySample latest_{};
+  uint64_t received_ = 0;
+  bool recording_ = false;
+  std::vector<TelemetrySample> recorded_;
+  AxisAngles_deg target_deg_{};
+  double target_sent_host_us_ = 0;
+};
+
+}  // namespace headkit::device

@@ -1,0 +1,185 @@
+#include "headkit/device/head_client.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace headkit::device {
+
+using namespace protocol;
+
+int32_t steps_of_deg(double deg) {
+  const double steps = std::round(deg / 360.0 * 4294967296.0);
+  return static_cast<int32_t>(std::fmax(-2147483648.0, std::fmin(2147483647.0, steps)));
+}
+double deg_of_steps(int32_t steps) { return static_cast<double>(steps) * 360.0 / 4294967296.0; }
+
+namespace {
+// Telemetry units: following error 2^-20 turn, velocity 2^-12 turn/s.
+double deg_of_following_error(int16_t e) { return e * 360.0 / 1048576.0; }
+double dps_of_velocity(int16_t v) { return v * 360.0 / 4096.0; }
+int32_t steps_per_ms_of_dps(double dps) { return static_cast<int32_t>(std::round(dps / 360.0 * 4294967296.0 / 1000.0)); }
+}  // namespace
+
+std::unique_ptr<HeadClient> HeadClient::open(const std::string& port, uint16_t telemetry_hz,
+                                             const SessionOptions& options) {
+  return std::make_unique<HeadClient>(Session::open(port, options), telemetry_hz);
+}
+
+HeadClient::HeadClient(std::unique_ptr<Session> session, uint16_t telemetry_hz) : session_(std::move(session)) {
+  session_->subscribe_telemetry(telemetry_hz, [this](const Telemetry& t, double host_time_us) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_ = {host_time_us, t};
+    ++received_;
+    if (recording_) recorded_.push_back(latest_);
+    fresh_.notify_all();
+  });
+}
+
+double HeadClient::min_deg(int axis) const { return deg_of_steps(session_->identity().joint_min[axis]); }
+double HeadClient::max_deg(int axis) const { return deg_of_steps(session_->identity().joint_max[axis]); }
+
+HeadStatus HeadClient::status_of(const TelemetrySample& s) const {
+  const Identify& id = session_->identity();
+  HeadStatus st;
+  st.firmware = id.firmware_build.chars;
+  st.board = id.board.chars;
+  st.protocol_version = id.protocol_version;
+  st.loop_rate_hz = id.loop_rate_hz;
+  for (int a = 0; a < kHeadAxes; ++a) {
+    AxisStatus& x = st.axes[a];
+    x.name = kAxisNames[a];
+    x.position_deg = deg_of_steps(s.telemetry.position[a]);
+    x.velocity_dps = dps_of_velocity(s.telemetry.velocity[a]);
+    x.following_error_deg = deg_of_following_error(s.telemetry.following_error[a]);
+    x.effort_percent = s.telemetry.effort[a];
+    x.state = static_cast<AxisState>(s.telemetry.state[a]);
+  }
+  for (int c = 0; c < kFaultCodeCount; ++c) {
+    if (s.telemetry.faults & (1u << c)) st.faults.push_back(fault_name(static_cast<uint8_t>(c)));
+  }
+  st.host_time_us = s.host_time_us;
+  return st;
+}
+
+HeadStatus HeadClient::status() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const uint64_t seen = received_;
+  if (!fresh_.wait_for(lock, std::chrono::seconds(1), [&] { return received_ > seen; })) {
+    throw DeviceTimeout("no telemetry from the head within 1 s (is it running, and this its port?)");
+  }
+  return status_of(latest_);
+}
+
+void HeadClient::disable(uint8_t axis_mask) {
+  Disable d;
+  d.axis_mask = axis_mask;
+  session_->command(d);
+}
+
+void HeadClient::estop() {
+  EStop e;
+  e.reason = 1;
+  session_->command(e);
+}
+
+void HeadClient::check_target(const AxisAngles_deg& target) const {
+  for (int a = 0; a < kHeadAxes; ++a) {
+    const double lo = min_deg(a), hi = max_deg(a);
+    if (!std::isfinite(target[a]) || target[a] < lo || target[a] > hi) {
+      std::ostringstream m;
+      m << kAxisNames[a] << " target " << target[a] << " deg is beyond its soft limits [" << lo << ", " << hi
+        << "] deg; nothing was sent";
+      throw InvalidArgument(m.str());
+    }
+  }
+}
+
+void HeadClient::move_to(const AxisAngles_deg& target) {
+  check_target(target);
+  AxisTargets t;
+  for (int a = 0; a < kHeadAxes; ++a) t.angle[a] = steps_of_deg(target[a]);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    target_deg_ = target;
+    target_sent_host_us_ = static_cast<double>(session_->host_time_us());
+  }
+  session_->send_setpoint(t);
+}
+
+MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock<std::mutex> lock(mutex_);
+  double last_outside_us = target_sent_host_us_;
+  double held_since_us = -1;
+  uint64_t seen = received_;
+  for (;;) {
+    if (!fresh_.wait_until(lock, deadline, [&] { return received_ > seen; })) {
+      const HeadStatus st = status_of(latest_);
+      std::ostringstream m;
+      m << "the head did not settle within " << timeout.count() << " ms:";
+      for (int a = 0; a < kHeadAxes; ++a) {
+        m << " " << st.axes[a].name << " at " << st.axes[a].position_deg << " deg (target " << target_deg_[a] << ", "
+          << axis_state_name(static_cast<uint8_t>(st.axes[a].state)) << ")";
+      }
+      throw DeviceTimeout(m.str());
+    }
+    seen = received_;
+    const TelemetrySample& s = latest_;
+    if (s.host_time_us < target_sent_host_us_) continue;
+    bool inside = true, holding = true;
+    for (int a = 0; a < kHeadAxes; ++a) {
+      const auto state = static_cast<AxisState>(s.telemetry.state[a]);
+      if (state == AxisState::fault || state == AxisState::estop) {
+        const HeadStatus st = status_of(s);
+        std::string names;
+        for (const auto& f : st.faults) names += (names.empty() ? "" : ", ") + f;
+        throw Error(std::string("the head faulted during the move (") + (names.empty() ? "estop" : names) + ")");
+      }
+      if (state == AxisState::disabled) {
+        throw Error(std::string(kAxisNames[a]) + " is disabled: enable the head before moving it");
+      }
+      inside = inside && std::fabs(deg_of_steps(s.telemetry.position[a]) - target_deg_[a]) <= tolerance_deg;
+      holding = holding && state == AxisState::holding;
+    }
+    if (!inside) {
+      last_outside_us = s.host_time_us;
+      held_since_us = -1;
+      continue;
+    }
+    if (!holding) continue;
+    if (held_since_us < 0) held_since_us = s.host_time_us;
+    if (s.host_time_us - held_since_us >= 20000.0) {  // held inside for 20 ms: settled
+      return {status_of(s), (last_outside_us - target_sent_host_us_) / 1000.0};
+    }
+  }
+}
+
+void HeadClient::track(const AxisAngles_deg& position, const AxisAngles_deg& velocity_dps, double at_host_us) {
+  check_target(position);
+  AxisTargets t;
+  t.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
+  for (int a = 0; a < kHeadAxes; ++a) {
+    t.angle[a] = steps_of_deg(position[a]);
+    t.velocity[a] = steps_per_ms_of_dps(velocity_dps[a]);
+  }
+  const ClockSync clock = session_->clock();
+  t.apply_at_us = static_cast<uint32_t>(static_cast<int64_t>(std::llround(clock.mcu_at(static_cast<int64_t>(at_host_us))))) &
+                  0xFFFFFFu;
+  session_->send_setpoint(t);
+}
+
+void HeadClient::start_recording() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  recorded_.clear();
+  recording_ = true;
+}
+
+std::vector<TelemetrySample> HeadClient::stop_recording() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  recording_ = false;
+  std::vector<TelemetrySample> out;
+  out.swap(recorded_);
+  return out;
+}
+
+}  // namespace headkit::device

@@ -1,0 +1,135 @@
+#include "device_process.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <climits>
+#include <cstdlib>
+#include <filesystem>
+
+#include "headkit/error.hpp"
+
+namespace headkit::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path self_dir() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return fs::current_path();
+  buf[n] = 0;
+  return fs::path(buf).parent_path();
+}
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::string p = path;
+  std::size_t start = 0;
+  while (start <= p.size()) {
+    const std::size_t end = p.find(':', start);
+    const fs::path candidate = fs::path(p.substr(start, end - start)) / program;
+    if (access(candidate.c_str(), X_OK) == 0) return true;
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return false;
+}
+
+// The program and its arguments for a kind, or empty when it cannot be found.
+std::vector<std::string> command_for(DeviceProcess::Kind kind) {
+  const fs::path here = self_dir();
+  if (kind == DeviceProcess::Kind::sim) {
+    if (const char* env = std::getenv("HEADKIT_SIM")) return {env};
+    for (const fs::path& p : {here / "headkit-sim", here / "../../boards/sim/headkit-sim"}) {
+      if (access(p.c_str(), X_OK) == 0) return {fs::weakly_canonical(p).string()};
+    }
+    if (on_path("headkit-sim")) return {"headkit-sim"};
+    return {};
+  }
+  if (!on_path("qemu-system-arm")) return {};
+  std::string script;
+  if (const char* env = std::getenv("HEADKIT_QEMU_HEAD")) {
+    script = env;
+  } else {
+    for (const fs::path& p : {here / "../../../tools/qemu-head.sh", here / "../share/headkit/qemu-head.sh"}) {
+      if (access(p.c_str(), R_OK) == 0) {
+        script = fs::weakly_canonical(p).string();
+        break;
+      }
+    }
+  }
+  if (script.empty()) return {};
+  std::vector<std::string> cmd = {"bash", script};
+  if (const char* image = std::getenv("HEADKIT_QEMU_IMAGE")) cmd.push_back(image);
+  return cmd;
+}
+
+}  // namespace
+
+bool DeviceProcess::available(Kind kind) { return !command_for(kind).empty(); }
+
+DeviceProcess::DeviceProcess(Kind kind) {
+  const std::vector<std::string> cmd = command_for(kind);
+  if (cmd.empty()) {
+    throw Error(kind == Kind::sim ? "cannot find headkit-sim (set HEADKIT_SIM to its path)"
+                                  : "cannot start the QEMU image: qemu-system-arm or tools/qemu-head.sh not found "
+                                    "(install qemu-system-arm, or set HEADKIT_QEMU_HEAD to the script)");
+  }
+  description_ = kind == Kind::sim ? "headkit-sim" : "QEMU mps2-an386";
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) throw Error("cannot create a pipe to start " + description_);
+  pid_ = fork();
+  if (pid_ < 0) throw Error("cannot fork to start " + description_);
+  if (pid_ == 0) {
+    setpgid(0, 0);  // its own group: stopping it stops QEMU under the script too
+    dup2(pipe_fds[1], STDOUT_FILENO);
+    close(pipe_fds[0]);
+    close(pipe_fds[1]);
+    std::vector<char*> argv;
+    for (const auto& a : cmd) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  setpgid(pid_, pid_);
+  close(pipe_fds[1]);
+  stdout_fd_ = pipe_fds[0];
+
+  std::string line;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (line.find('\n') == std::string::npos) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd p{stdout_fd_, POLLIN, 0};
+    if (left.count() <= 0 || poll(&p, 1, static_cast<int>(left.count())) <= 0) {
+      throw Error(description_ + " printed no port within 60 s");
+    }
+    char c[256];
+    const ssize_t n = read(stdout_fd_, c, sizeof c);
+    if (n <= 0) throw Error(description_ + " exited before printing its port");
+    line.append(c, static_cast<std::size_t>(n));
+  }
+  line = line.substr(0, line.find('\n'));
+  if (line.rfind("port: ", 0) != 0) throw Error(description_ + " printed '" + line + "' instead of its port");
+  port_ = line.substr(6);
+}
+
+DeviceProcess::~DeviceProcess() {
+  if (pid_ > 0) {
+    kill(-pid_, SIGTERM);
+    int status = 0;
+    for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i) usleep(20000);
+    if (waitpid(pid_, &status, WNOHANG) == 0) {
+      kill(-pid_, SIGKILL);
+      waitpid(pid_, &status, 0);
+    }
+  }
+  if (stdout_fd_ >= 0) close(stdout_fd_);
+}
+
+}  // namespace headkit::cli

@@ -1,0 +1,34 @@
+// A simulated head started by the CLI itself: headkit-sim, or the QEMU image through
+// tools/qemu-head.sh. Both print `port: /dev/pts/N` first; this waits for that line, keeps
+// the process, and stops it (its whole process group) when destroyed.
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace headkit::cli {
+
+class DeviceProcess {
+ public:
+  enum class Kind { sim, qemu };
+  // Finds the program (next to this executable, in the build tree, or on PATH), starts it
+  // and waits up to 60 s for its port (the QEMU script may build the image first).
+  explicit DeviceProcess(Kind kind);
+  ~DeviceProcess();
+  DeviceProcess(const DeviceProcess&) = delete;
+  DeviceProcess& operator=(const DeviceProcess&) = delete;
+
+  const std::string& port() const { return port_; }
+  const std::string& description() const { return description_; }
+  // Whether this kind can be started here (the program found, qemu-system-arm installed).
+  static bool available(Kind kind);
+
+ private:
+  pid_t pid_ = -1;
+  int stdout_fd_ = -1;
+  std::string port_, description_;
+};
+
+}  // namespace headkit::cli

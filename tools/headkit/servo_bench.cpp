@@ -1,0 +1,108 @@
+#include "servo_bench.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "headkit/firmware/gearmotor.hpp"
+#include "headkit/plant/gearmotor_plant.hpp"
+
+namespace headkit::cli {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using device::AxisAngles_deg;
+
+void home(device::HeadClient& head) {
+  head.move_to({0, 0, 0});
+  head.wait_settled(0.02);
+}
+
+}  // namespace
+
+std::vector<SaccadeFigure> bench_saccades(device::HeadClient& head) {
+  std::vector<SaccadeFigure> out;
+  for (int axis = 0; axis < device::kHeadAxes; ++axis) {
+    for (double amplitude : {10.0, 20.0}) {
+      home(head);
+      AxisAngles_deg target{0, 0, 0};
+      target[axis] = amplitude;
+      head.start_recording();
+      head.move_to(target);
+      const device::MoveResult r = head.wait_settled(0.05);
+      const auto samples = head.stop_recording();
+      double overshoot = 0;
+      for (const auto& s : samples) {
+        overshoot = std::max(overshoot, device::deg_of_steps(s.telemetry.position[axis]) - amplitude);
+      }
+      const auto drive = axis == 0 ? firmware::altitude_drive() : firmware::azimuth_drive();
+      const double bound_ms = 1e3 * plant::time_optimal_bound_s(drive, static_cast<float>(amplitude * kPi / 180));
+      out.push_back({protocol::kAxisNames[axis], amplitude, r.settle_ms, overshoot, bound_ms});
+    }
+  }
+  home(head);
+  return out;
+}
+
+std::vector<PursuitFigure> bench_pursuit(device::HeadClient& head, double peak_dps, double frequency_hz,
+                                         double seconds) {
+  std::vector<PursuitFigure> out;
+  const double w = 2 * kPi * frequency_hz, amplitude = peak_dps / w;
+  for (int axis = 0; axis < device::kHeadAxes; ++axis) {
+    home(head);
+    const double t0 = static_cast<double>(head.session().host_time_us()) + 5000.0;
+    auto target = [&](double host_us) { return amplitude * std::sin(w * (host_us - t0) * 1e-6); };
+    auto speed = [&](double host_us) { return peak_dps * std::cos(w * (host_us - t0) * 1e-6); };
+    head.start_recording();
+    // Stream at 1 kHz, each target stamped with the host time it holds for (the firmware
+    // extrapolates with the velocity, so link latency and jitter drop out).
+    auto next = std::chrono::steady_clock::now();
+    for (;;) {
+      const double now = static_cast<double>(head.session().host_time_us());
+      if (now > t0 + seconds * 1e6) break;
+      const double at = std::max(now, t0);
+      AxisAngles_deg p{0, 0, 0}, v{0, 0, 0};
+      p[axis] = now < t0 ? 0.0 : target(at);
+      v[axis] = now < t0 ? 0.0 : speed(at);
+      head.track(p, v, at);
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+    }
+    const auto samples = head.stop_recording();
+    double sum = 0, worst = 0;
+    int n = 0;
+    for (const auto& s : samples) {
+      if (s.host_time_us < t0 + 0.5e6 || s.host_time_us > t0 + seconds * 1e6) continue;  // after the start-up
+      const double e = device::deg_of_steps(s.telemetry.position[axis]) - target(s.host_time_us);
+      sum += e * e;
+      worst = std::max(worst, std::fabs(e));
+      ++n;
+    }
+    out.push_back({protocol::kAxisNames[axis], peak_dps, frequency_hz, n ? std::sqrt(sum / n) : NAN, worst});
+  }
+  home(head);
+  return out;
+}
+
+TickFigure bench_tick(device::HeadClient& head, bool qemu) {
+  head.session().request_stats();  // starts a fresh window
+  // A second of pursuit on all three axes plus telemetry: the tick's working load.
+  const double t0 = static_cast<double>(head.session().host_time_us());
+  auto next = std::chrono::steady_clock::now();
+  while (static_cast<double>(head.session().host_time_us()) < t0 + 1e6) {
+    const double now = static_cast<double>(head.session().host_time_us());
+    const double s = 5.0 * std::sin(2 * kPi * 0.5 * (now - t0) * 1e-6);
+    const double v = 5.0 * 2 * kPi * 0.5 * std::cos(2 * kPi * 0.5 * (now - t0) * 1e-6);
+    head.track({s, s, -s}, {v, v, -v}, now);
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+  }
+  const protocol::Stats st = head.session().request_stats();
+  home(head);
+  TickFigure f{static_cast<double>(st.loop_time_mean_ns), static_cast<double>(st.loop_time_max_ns), qemu,
+               static_cast<double>(st.loop_time_mean_ns) / 16800.0,
+               qemu ? "qemu-system-arm -M mps2-an386 -icount shift=0 (1 ns = 1 instruction)" : "host clock (ns)"};
+  return f;
+}
+
+}  // namespace headkit::cli
