@@ -1,27 +1,35 @@
 #!/usr/bin/env bash
-# usage: tools/qemu-head.sh [IMAGE.elf]
+# usage: tools/qemu-head.sh [--icount] [IMAGE.elf]
 # Runs the head controller's Cortex-M4 image (boards/qemu-an386, with the plant models
 # inside) under qemu-system-arm -M mps2-an386, its UART on a pseudo-terminal. The first
 # line printed is `port: /dev/pts/N`, as headkit-sim prints; then it runs until killed.
-# Without IMAGE it uses (and if needed builds) build/arm-cortex-m4's image.
-# -icount shift=0: virtual time counts instructions (1 ns each), so the firmware's loop
-# timing in its stats reads as Cortex-M4 instructions (NOTES.md).
+# Without IMAGE it brings build/arm-cortex-m4's image up to date (an incremental build)
+# and runs that.
+# Plain, QEMU runs the image in real time. --icount adds -icount shift=0: virtual time then
+# counts instructions (1 ns each), so the firmware's loop timing in its stats reads as
+# Cortex-M4 instructions (NOTES.md); but QEMU is slower that way (the image's clock runs
+# at ~0.7x real time here), so use it to measure, not to drive the head.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+icount=()
+if [[ "${1:-}" == "--icount" ]]; then
+  icount=(-icount shift=0)
+  shift
+fi
 image=${1:-$root/build/arm-cortex-m4/boards/qemu-an386/headkit_head_qemu.elf}
-if [[ ! -f "$image" ]]; then
-  if [[ $# -gt 0 ]]; then
-    echo "qemu-head: no image at $image" >&2
-    exit 2
+if [[ $# -gt 0 ]]; then
+  [[ -f "$image" ]] || { echo "qemu-head: no image at $image" >&2; exit 2; }
+else
+  if [[ ! -f "$root/build/arm-cortex-m4/CMakeCache.txt" ]]; then
+    (cd "$root" && cmake --preset arm -B build/arm-cortex-m4 -DHEADKIT_ARM_CPU=cortex-m4 >&2)
   fi
-  echo "qemu-head: building the image (cmake --preset arm -B build/arm-cortex-m4)" >&2
-  cmake --preset arm -S "$root" -B "$root/build/arm-cortex-m4" -DHEADKIT_ARM_CPU=cortex-m4 >&2
-  cmake --build "$root/build/arm-cortex-m4" --target headkit_head_qemu -j"$(nproc)" >&2
+  cmake --build "$root/build/arm-cortex-m4" --target headkit_head_qemu -j"$(nproc)" >/dev/null ||
+    { echo "qemu-head: building the image failed (cmake --build build/arm-cortex-m4)" >&2; exit 1; }
 fi
 command -v qemu-system-arm >/dev/null || { echo "qemu-head: qemu-system-arm is not installed" >&2; exit 2; }
 
 log=$(mktemp)
-qemu-system-arm -M mps2-an386 -nographic -monitor none -serial pty -icount shift=0 \
+qemu-system-arm -M mps2-an386 -nographic -monitor none -serial pty "${icount[@]}" \
   -kernel "$image" >"$log" 2>&1 &
 qemu=$!
 trap 'kill $qemu 2>/dev/null; wait $qemu 2>/dev/null; rm -f "$log"' EXIT

@@ -23,6 +23,19 @@ uint32_t g_systick_reload = 0x00FFFFFFu;
 volatile uint8_t g_rx_ring[1024];
 volatile uint32_t g_rx_head = 0, g_rx_tail = 0, g_rx_overruns = 0;
 
+void drain_uart_rx() {
+  while (uart0().state & 2u) {
+    const uint8_t b = static_cast<uint8_t>(uart0().data);
+    const uint32_t head = g_rx_head;
+    if (head - g_rx_tail < sizeof g_rx_ring) {
+      g_rx_ring[head % sizeof g_rx_ring] = b;
+      g_rx_head = head + 1;
+    } else {
+      g_rx_overruns = g_rx_overruns + 1;
+    }
+  }
+}
+
 }  // namespace
 
 void uart_init() {
@@ -95,6 +108,11 @@ void uart_rx_interrupt_enable() {
 }
 
 bool uart_read(uint8_t& byte) {
+  if (g_rx_tail == g_rx_head) {  // nothing queued: pick up a byte the interrupt missed
+    __asm__ volatile("cpsid i" ::: "memory");
+    drain_uart_rx();
+    __asm__ volatile("cpsie i" ::: "memory");
+  }
   const uint32_t tail = g_rx_tail;
   if (tail == g_rx_head) return false;
   byte = g_rx_ring[tail % sizeof g_rx_ring];
@@ -124,18 +142,13 @@ bool uart_try_write(uint8_t byte) {
 
 extern "C" void headkit_systick_handler() { g_systick_wraps = g_systick_wraps + 1; }
 
+
 extern "C" void headkit_uart0_rx_handler() {
-  while (uart0().state & 2u) {
-    const uint8_t b = static_cast<uint8_t>(uart0().data);
-    const uint32_t head = g_rx_head;
-    if (head - g_rx_tail < sizeof g_rx_ring) {
-      g_rx_ring[head % sizeof g_rx_ring] = b;
-      g_rx_head = head + 1;
-    } else {
-      g_rx_overruns = g_rx_overruns + 1;
-    }
-  }
-  uart0().intstatus = 2u;  // clear the RX interrupt
+  // Clear first, then drain: a byte landing after the drain raises the interrupt again
+  // instead of sitting unseen in the data register (which would stall the link, since the
+  // UART takes no new byte while it holds one).
+  uart0().intstatus = 2u;
+  drain_uart_rx();
 }
 
 }  // namespace headkit::board

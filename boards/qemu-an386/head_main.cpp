@@ -1,8 +1,12 @@
 // The head controller image for mps2-an386 under QEMU: the firmware core, exactly as on a
 // real board, with the three gearmotor plants inside the image standing in for the
-// motors (the board model has none). SysTick interrupts at the loop rate; UART0 receives
-// by interrupt; between ticks the core sleeps (WFI), so QEMU's -icount clock follows real
-// time while idle and a host session over `-serial pty` sees a head running in real time.
+// motors (the board model has none). UART0 receives by interrupt. SysTick wakes the core
+// every millisecond and it runs that millisecond's control ticks (10 at 10 kHz) back to
+// back, each after advancing the plants by one period, then sleeps (WFI) so QEMU's
+// -icount clock follows real time while idle. (Waking QEMU 10,000 times a second costs
+// more real time than a period: its virtual clock then fell to ~0.6x real time.) The
+// core's clock is control time, one period per tick, as in headkit-sim; the tick's own
+// duration is still timed by SysTick, in instructions under -icount shift=0.
 #include "board.hpp"
 #include "headkit/firmware/head_controller.hpp"
 #include "headkit/plant/gearmotor_plant.hpp"
@@ -21,7 +25,8 @@ class QemuHead final : public firmware::Board {
     for (int i = 0; i < 3; ++i) plants_[i].step(dt_s, enabled_[i], duty_[i]);
   }
 
-  uint32_t now_us() override { return static_cast<uint32_t>(board::ticks_now() / 25u); }
+  void set_control_time(uint32_t us) { control_time_us_ = us; }
+  uint32_t now_us() override { return control_time_us_; }
   uint32_t profile_ns() override { return static_cast<uint32_t>(board::ticks_now() * 40u); }
   int32_t encoder_counts(int axis) override { return plants_[axis].encoder_counts(); }
   void set_motor(int axis, bool enabled, float duty) override {
@@ -41,6 +46,7 @@ class QemuHead final : public firmware::Board {
   bool enabled_[3] = {};
   float duty_[3] = {};
   uint32_t tx_dropped_ = 0;
+  uint32_t control_time_us_ = 0;
 };
 
 }  // namespace
@@ -49,21 +55,26 @@ int main() {
   static QemuHead head;
   static firmware::HeadController core(head, firmware::default_head_config("qemu-an386"));
   const uint32_t rate = core.config().loop_rate_hz;
+  const uint32_t ticks_per_wake = rate / 1000u;
   const float dt = 1.0f / static_cast<float>(rate);
+  const uint32_t period_us = 1000000u / rate;
   board::uart_rx_interrupt_enable();
-  board::periodic_start(rate);
+  board::periodic_start(1000);
   uint32_t done = board::periods();
+  uint32_t ticks = 0;
   for (;;) {
     uint8_t byte;
     while (board::uart_read(byte)) core.on_byte(byte);
-    const uint32_t due = board::periods();
-    if (due == done) {
+    if (board::periods() == done) {
       board::wait_for_interrupt();
       continue;
     }
-    // Late ticks run back to back; a whole period is never skipped.
-    done = done + 1;
-    head.advance_plants(dt);
-    core.tick();
+    done = done + 1;  // a late millisecond runs next, never skipped
+    for (uint32_t i = 0; i < ticks_per_wake; ++i) {
+      head.advance_plants(dt);
+      head.set_control_time(++ticks * period_us);
+      core.tick();
+      while (board::uart_read(byte)) core.on_byte(byte);
+    }
   }
 }

@@ -157,6 +157,23 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
         p = clamp(p, a.config.soft.min_rad, a.config.soft.max_rad);
         v = 0.0f;
       }
+      // A target that jumped away (a new stream, a late or mistimed stamp) is never
+      // stepped to: it is caught by a saccade within the limits, then tracked again.
+      if (abs_f(p - a.ref.position_rad) > config_.pursuit_capture_rad) {
+        const float lead = time_optimal_duration(abs_f(p - a.ref.position_rad), a.config.motion);
+        const float aim = clamp(p + v * lead, a.config.soft.min_rad, a.config.soft.max_rad);
+        TrapezoidalTrajectory plan;
+        if (plan.plan(a.ref.position_rad, a.ref.velocity_rad_s, aim, a.config.motion) &&
+            a.config.soft.contains(plan.min_position()) && a.config.soft.contains(plan.max_position())) {
+          a.trajectory = plan;
+          a.trajectory_time_s = 0;
+          a.state = AxisState::moving;
+          a.pursuit_pending = true;
+        } else {
+          start_controlled_stop(a);
+        }
+        return;
+      }
       a.ref = {p, v, a.track_acceleration_rad_s2};
       break;
     }

@@ -124,7 +124,7 @@ TEST(FirmwareEndpoint, AHostOfAnotherSchemaCannotEnableTheMotors) {
     if (id != SchemaReport::kId) continue;
     SchemaReport r;
     ASSERT_EQ(decode_payload(p.data(), p.size(), r), DecodeError::none);
-    EXPECT_EQ(r.count, 20);
+    EXPECT_EQ(r.count, 21);
     EXPECT_EQ(r.ids[0], IdentifyRequest::kId);
     EXPECT_EQ(r.hashes[0], message_hash<IdentifyRequest>());
     reported = true;

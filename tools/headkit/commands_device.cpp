@@ -137,26 +137,19 @@ void add_device_commands(CLI::App& app, Context& ctx) {
           text << "  " << p.axis << " " << p.peak_speed_dps << " deg/s at " << p.frequency_hz << " Hz: RMS "
                << fixed(p.rms_error_deg, 4) << " deg, worst " << fixed(p.max_error_deg, 4) << " deg\n";
         }
-        if (args->qemu) {
-          const TickFigure t = bench_tick(*head, true);
-          doc["tick"] = {{"instructions", t.mean_ns}, {"max_instructions", t.max_ns},
-                         {"cpu_share_168mhz_10khz", t.share_of_168mhz_at_10khz}, {"measured_on", t.measured_on}};
-        }
       }
-      if (!args->qemu) {
-        // The control tick's cost is a Cortex-M4 figure: take it from the image under QEMU
-        // when it can run here, else say it was not measured.
-        if (DeviceProcess::available(DeviceProcess::Kind::qemu)) {
-          DeviceProcess qemu(DeviceProcess::Kind::qemu);
-          auto head = device::HeadClient::open(qemu.port(), 1000);
-          head->enable();
-          const TickFigure t = bench_tick(*head, true);
-          doc["tick"] = {{"instructions", t.mean_ns}, {"max_instructions", t.max_ns},
-                         {"cpu_share_168mhz_10khz", t.share_of_168mhz_at_10khz}, {"measured_on", t.measured_on}};
-        } else {
-          doc["tick"] = {{"instructions", nullptr}, {"cpu_share_168mhz_10khz", nullptr},
-                         {"measured_on", "not measured: qemu-system-arm is not installed"}};
-        }
+      // The control tick's cost is a Cortex-M4 figure: the same image under QEMU with
+      // -icount shift=0 (slower than real time, so only for this), whichever head ran above.
+      if (DeviceProcess::available(DeviceProcess::Kind::qemu_counting)) {
+        DeviceProcess counting(DeviceProcess::Kind::qemu_counting);
+        auto head = device::HeadClient::open(counting.port(), 1000);
+        head->enable();
+        const TickFigure t = bench_tick(*head, true);
+        doc["tick"] = {{"instructions", t.mean_ns}, {"max_instructions", t.max_ns},
+                       {"cpu_share_168mhz_10khz", t.share_of_168mhz_at_10khz}, {"measured_on", t.measured_on}};
+      } else {
+        doc["tick"] = {{"instructions", nullptr}, {"cpu_share_168mhz_10khz", nullptr},
+                       {"measured_on", "not measured: qemu-system-arm or tools/qemu-head.sh not found"}};
       }
       if (doc["tick"]["instructions"].is_number()) {
         text << "control tick (3 axes): " << doc["tick"]["instructions"].get<double>() << " instructions mean, "

@@ -57,7 +57,7 @@ std::vector<std::string> command_for(DeviceProcess::Kind kind) {
   if (const char* env = std::getenv("HEADKIT_QEMU_HEAD")) {
     script = env;
   } else {
-    for (const fs::path& p : {here / "../../../tools/qemu-head.sh", here / "../share/headkit/qemu-head.sh"}) {
+    for (const fs::path& p : {here / "../../../../tools/qemu-head.sh", here / "../share/headkit/qemu-head.sh"}) {
       if (access(p.c_str(), R_OK) == 0) {
         script = fs::weakly_canonical(p).string();
         break;
@@ -66,6 +66,7 @@ std::vector<std::string> command_for(DeviceProcess::Kind kind) {
   }
   if (script.empty()) return {};
   std::vector<std::string> cmd = {"bash", script};
+  if (kind == DeviceProcess::Kind::qemu_counting) cmd.push_back("--icount");
   if (const char* image = std::getenv("HEADKIT_QEMU_IMAGE")) cmd.push_back(image);
   return cmd;
 }
@@ -81,7 +82,9 @@ DeviceProcess::DeviceProcess(Kind kind) {
                                   : "cannot start the QEMU image: qemu-system-arm or tools/qemu-head.sh not found "
                                     "(install qemu-system-arm, or set HEADKIT_QEMU_HEAD to the script)");
   }
-  description_ = kind == Kind::sim ? "headkit-sim" : "QEMU mps2-an386";
+  description_ = kind == Kind::sim ? "headkit-sim"
+                 : kind == Kind::qemu ? "QEMU mps2-an386"
+                                      : "QEMU mps2-an386 -icount shift=0";
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw Error("cannot create a pipe to start " + description_);
   pid_ = fork();

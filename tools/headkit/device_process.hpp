@@ -12,7 +12,8 @@ namespace headkit::cli {
 
 class DeviceProcess {
  public:
-  enum class Kind { sim, qemu };
+  // qemu_counting: under -icount shift=0, slower than real time, for instruction counts.
+  enum class Kind { sim, qemu, qemu_counting };
   // Finds the program (next to this executable, in the build tree, or on PATH), starts it
   // and waits up to 60 s for its port (the QEMU script may build the image first).
   explicit DeviceProcess(Kind kind);

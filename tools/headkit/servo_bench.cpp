@@ -86,16 +86,11 @@ std::vector<PursuitFigure> bench_pursuit(device::HeadClient& head, double peak_d
 
 TickFigure bench_tick(device::HeadClient& head, bool qemu) {
   head.session().request_stats();  // starts a fresh window
-  // A second of pursuit on all three axes plus telemetry: the tick's working load.
-  const double t0 = static_cast<double>(head.session().host_time_us());
-  auto next = std::chrono::steady_clock::now();
-  while (static_cast<double>(head.session().host_time_us()) < t0 + 1e6) {
-    const double now = static_cast<double>(head.session().host_time_us());
-    const double s = 5.0 * std::sin(2 * kPi * 0.5 * (now - t0) * 1e-6);
-    const double v = 5.0 * 2 * kPi * 0.5 * std::cos(2 * kPi * 0.5 * (now - t0) * 1e-6);
-    head.track({s, s, -s}, {v, v, -v}, now);
-    next += std::chrono::milliseconds(1);
-    std::this_thread::sleep_until(next);
+  // Saccades back and forth on all three axes, telemetry streaming: the working load.
+  for (int i = 0; i < 6; ++i) {
+    const double s = i % 2 ? -8.0 : 8.0;
+    head.move_to({s, s, -s});
+    head.wait_settled(0.05, std::chrono::seconds(10));
   }
   const protocol::Stats st = head.session().request_stats();
   home(head);

@@ -52,8 +52,13 @@ void ClockSync::fit() {
     shh += (s.host_mid_us - mh) * (s.host_mid_us - mh);
     shm += (s.host_mid_us - mh) * (s.mcu_us - mm);
   }
-  // One sample (or a span too short to see drift): rate 1, offset from the mean.
-  rate_ = (n >= 2 && shh > 1e6) ? shm / shh : 1.0;
+  // The rate only from exchanges at least a second apart: over a few ms the MCU's stamps
+  // (which may step once a millisecond, as the simulators' do) say nothing about drift,
+  // and a wrong rate extrapolates into seconds of error. Until then, and never beyond
+  // +-1 % (any crystal or RC oscillator), rate 1 with the offset from the mean.
+  double first = samples_.front().host_mid_us, last = first;
+  for (const Sample& s : samples_) first = std::min(first, s.host_mid_us), last = std::max(last, s.host_mid_us);
+  rate_ = (n >= 2 && last - first >= 1e6 && shh > 0) ? std::clamp(shm / shh, 0.99, 1.01) : 1.0;
   offset_ = mm - rate_ * mh;
   fitted_ = true;
 }

@@ -1,5 +1,6 @@
 #include "headkit/device/head_client.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -25,10 +26,12 @@ std::unique_ptr<HeadClient> HeadClient::open(const std::string& port, uint16_t t
   return std::make_unique<HeadClient>(Session::open(port, options), telemetry_hz);
 }
 
-HeadClient::HeadClient(std::unique_ptr<Session> session, uint16_t telemetry_hz) : session_(std::move(session)) {
+HeadClient::HeadClient(std::unique_ptr<Session> session, uint16_t telemetry_hz)
+    : session_(std::move(session)), telemetry_period_us_(1e6 / std::max<uint16_t>(telemetry_hz, 1)) {
   session_->subscribe_telemetry(telemetry_hz, [this](const Telemetry& t, double host_time_us) {
+    const double received = static_cast<double>(session_->host_time_us());
     std::lock_guard<std::mutex> lock(mutex_);
-    latest_ = {host_time_us, t};
+    latest_ = {host_time_us, received, t};
     ++received_;
     if (recording_) recorded_.push_back(latest_);
     fresh_.notify_all();
@@ -109,8 +112,7 @@ void HeadClient::move_to(const AxisAngles_deg& target) {
 MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::unique_lock<std::mutex> lock(mutex_);
-  double last_outside_us = target_sent_host_us_;
-  double held_since_us = -1;
+  double start_us = -1, last_outside_us = -1, held_since_us = -1;
   uint64_t seen = received_;
   for (;;) {
     if (!fresh_.wait_until(lock, deadline, [&] { return received_ > seen; })) {
@@ -125,8 +127,8 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
     }
     seen = received_;
     const TelemetrySample& s = latest_;
-    if (s.host_time_us < target_sent_host_us_) continue;
-    bool inside = true, holding = true;
+    if (s.received_host_us < target_sent_host_us_) continue;  // sent before the target left
+    bool inside = true, holding = true, moving = false;
     for (int a = 0; a < kHeadAxes; ++a) {
       const auto state = static_cast<AxisState>(s.telemetry.state[a]);
       if (state == AxisState::fault || state == AxisState::estop) {
@@ -140,16 +142,21 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
       }
       inside = inside && std::fabs(deg_of_steps(s.telemetry.position[a]) - target_deg_[a]) <= tolerance_deg;
       holding = holding && state == AxisState::holding;
+      moving = moving || state == AxisState::moving;
     }
+    // The move began within the period before the first frame that shows it.
+    if (moving && start_us < 0) start_us = s.host_time_us - 0.5 * telemetry_period_us_;
     if (!inside) {
       last_outside_us = s.host_time_us;
       held_since_us = -1;
       continue;
     }
     if (!holding) continue;
-    if (held_since_us < 0) held_since_us = s.host_time_us;
-    if (s.host_time_us - held_since_us >= 20000.0) {  // held inside for 20 ms: settled
-      return {status_of(s), (last_outside_us - target_sent_host_us_) / 1000.0};
+    if (held_since_us < 0) held_since_us = s.received_host_us;
+    if (s.received_host_us - held_since_us >= 20000.0) {  // held inside for 20 ms: settled
+      const double settle_us =
+          (start_us < 0 || last_outside_us < 0) ? 0.0 : last_outside_us + 0.5 * telemetry_period_us_ - start_us;
+      return {status_of(s), std::max(0.0, settle_us) / 1000.0};
     }
   }
 }

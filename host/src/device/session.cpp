@@ -54,6 +54,7 @@ void Session::start(std::unique_ptr<Transport> transport) {
     // random_device; the nonce tells the firmware this is a new session regardless.)
     std::random_device entropy;
     sender_ = std::make_unique<Sender>(1000, static_cast<uint16_t>(entropy()));
+    keepalive_sequence_ = -1;
     session_nonce_ = entropy();
     pending_.clear();
     decoder_ = FrameDecoder();
@@ -154,6 +155,7 @@ void Session::run_command(uint8_t id, const char* name, const uint8_t* payload, 
   }
   if (lost_) throw DeviceLost(error_);
   const int32_t seq = sender_->queue(id, payload, size, sync);
+  last_queued_us_ = now_us();
   Pending& p = pending_[static_cast<uint16_t>(seq)];
   p = Pending{};
   // Send it now rather than when the I/O thread next wakes.
@@ -183,6 +185,10 @@ bool Session::service_sender() {
         static_cast<uint64_t>(now_us()),
         [&](const Sender::Slot& s) { send_frame(s.message_id, s.sequence, s.flags, s.payload, s.size); },
         [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
+          if (static_cast<int32_t>(seq) == keepalive_sequence_) {  // nobody waits for a ping
+            keepalive_sequence_ = -1;
+            return;
+          }
           pending_[seq] = {true, outcome, reason};
           changed_.notify_all();
         });
@@ -207,6 +213,12 @@ void Session::io_loop() {
     std::lock_guard<std::mutex> lock(mutex_);
     for (std::size_t i = 0; i < n; ++i) {
       if (decoder_.push(buffer[i])) on_frame(decoder_.header(), decoder_.payload(), decoder_.payload_size());
+    }
+    const int64_t now = now_us();
+    if (options_.keepalive.count() > 0 && identified_ && keepalive_sequence_ < 0 && pending_.empty() &&
+        sender_->can_queue() && now - last_queued_us_ >= options_.keepalive.count() * 1000) {
+      keepalive_sequence_ = sender_->queue(Ping::kId, nullptr, 0, false);
+      last_queued_us_ = now;
     }
     if (!service_sender()) return;
   }

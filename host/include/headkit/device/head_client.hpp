@@ -38,13 +38,16 @@ struct HeadStatus {
 };
 
 struct TelemetrySample {
-  double host_time_us;
+  double host_time_us;      // its MCU stamp on the host clock (ClockSync): precise intervals
+  double received_host_us;  // when the host got it: orders it against what the host sent
   protocol::Telemetry telemetry;
 };
 
 struct MoveResult {
   HeadStatus final;
-  double settle_ms;  // from sending the target to the last frame outside the tolerance
+  // From the firmware starting the move (the first frame showing it; MCU clock) to the
+  // last frame outside the tolerance; 0 when the head was already there.
+  double settle_ms;
 };
 
 // Joint angle <-> the wire's binary-angle steps.
@@ -95,6 +98,7 @@ class HeadClient {
   std::condition_variable fresh_;
   TelemetrySample latest_{};
   uint64_t received_ = 0;
+  double telemetry_period_us_ = 1000;
   bool recording_ = false;
   std::vector<TelemetrySample> recorded_;
   AxisAngles_deg target_deg_{};

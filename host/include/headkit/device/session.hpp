@@ -47,6 +47,9 @@ struct SessionOptions {
   std::chrono::milliseconds command_timeout{2000};
   // What this host believes the schema is (tests set another to play a mismatched host).
   uint32_t host_schema_hash = protocol::kSchemaHash;
+  // A ping this often when no command is in flight (0: never): keeps the clock sync
+  // fitted over a long span and the firmware's watchdog fed.
+  std::chrono::milliseconds keepalive{100};
 };
 
 class Session {
@@ -151,6 +154,8 @@ class Session {
   TelemetryHandler telemetry_handler_;
   std::atomic<uint16_t> setpoint_sequence_{0};
   uint32_t session_nonce_ = 0;
+  int32_t keepalive_sequence_ = -1;  // the ping in flight, if any
+  int64_t last_queued_us_ = 0;
   Clock::time_point epoch_ = Clock::now();
 };
 

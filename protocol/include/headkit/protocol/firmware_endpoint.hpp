@@ -136,6 +136,7 @@ class FirmwareEndpoint {
     emit(st, reply_sequence_++);
     return NakReason{};
   }
+  NakReason execute(const Ping&) { return NakReason{}; }
   NakReason execute(const Enable& e) {
     if (!host_schema_ok_) return NakReason::schema_mismatch;  // motors stay off
     return handler_.command(e);

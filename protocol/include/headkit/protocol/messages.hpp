@@ -188,6 +188,14 @@ struct StatsRequest {
   constexpr bool valid() const { return true; }
 };
 
+// Does nothing but get acknowledged: the host's keepalive, which feeds its clock sync and
+// tells the firmware's command watchdog that the host is alive.
+struct Ping {
+  HEADKIT_MESSAGE(0x29, "ping", command)
+  template <class S, class V> static constexpr void fields(S&, V&) {}
+  constexpr bool valid() const { return true; }
+};
+
 struct Ack {
   HEADKIT_MESSAGE(0x30, "ack", reply)
   uint16_t sequence = 0;  // of the command acknowledged
@@ -331,7 +339,7 @@ struct DebugText {
 template <class... M>
 struct MessageList {};
 using AllMessages = MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, SetTrajectory, Enable,
-                                Disable, EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ack, Nak, Telemetry,
+                                Disable, EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ping, Ack, Nak, Telemetry,
                                 Stats, SchemaReport, FaultReport, DebugText>;
 
 template <class M>
