@@ -55,22 +55,27 @@ int main() {
   static QemuHead head;
   static firmware::HeadController core(head, firmware::default_head_config("qemu-an386"));
   const uint32_t rate = core.config().loop_rate_hz;
-  const uint32_t ticks_per_wake = rate / 1000u;
+  const uint32_t ticks_per_ms = rate / 1000u;
   const float dt = 1.0f / static_cast<float>(rate);
   const uint32_t period_us = 1000000u / rate;
   board::uart_rx_interrupt_enable();
   board::periodic_start(1000);
-  uint32_t done = board::periods();
+  // Control time follows the board clock: each wake runs every tick that is due by now.
+  // (Counting interrupts instead lost time whenever QEMU merged two late ones.)
+  const uint64_t clock_per_tick = board::kSysTickHz / rate;
   uint32_t ticks = 0;
+  uint32_t seen = board::periods();
   for (;;) {
     uint8_t byte;
     while (board::uart_read(byte)) core.on_byte(byte);
-    if (board::periods() == done) {
+    if (board::periods() == seen) {
       board::wait_for_interrupt();
       continue;
     }
-    done = done + 1;  // a late millisecond runs next, never skipped
-    for (uint32_t i = 0; i < ticks_per_wake; ++i) {
+    seen = board::periods();
+    const uint64_t due = board::ticks_now() / clock_per_tick;
+    if (due > ticks + 50u * ticks_per_ms) ticks = static_cast<uint32_t>(due - 50u * ticks_per_ms);  // after a stall
+    while (ticks < due) {
       head.advance_plants(dt);
       head.set_control_time(++ticks * period_us);
       core.tick();

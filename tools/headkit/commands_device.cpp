@@ -109,7 +109,7 @@ void add_device_commands(CLI::App& app, Context& ctx) {
       std::ostringstream text;
       {
         DeviceProcess device(kind);
-        auto head = device::HeadClient::open(device.port(), 2000);
+        auto head = device::HeadClient::open(device.port(), 1000);
         head->enable();
         const auto saccades = bench_saccades(*head);
         const auto pursuit = bench_pursuit(*head);

@@ -54,8 +54,10 @@ std::vector<PursuitFigure> bench_pursuit(device::HeadClient& head, double peak_d
     auto target = [&](double host_us) { return amplitude * std::sin(w * (host_us - t0) * 1e-6); };
     auto speed = [&](double host_us) { return peak_dps * std::cos(w * (host_us - t0) * 1e-6); };
     head.start_recording();
-    // Stream at 1 kHz, each target stamped with the host time it holds for (the firmware
-    // extrapolates with the velocity, so link latency and jitter drop out).
+    // Stream at 200 Hz (a fast camera's frame rate), each target stamped with the host
+    // time it holds for: the firmware extrapolates with the velocity, so link latency and
+    // jitter drop out. (QEMU's UART model takes only some 10-20 kB/s from a pty: 1 kHz of
+    // 34-byte setpoints would queue up there and arrive ever later.)
     auto next = std::chrono::steady_clock::now();
     for (;;) {
       const double now = static_cast<double>(head.session().host_time_us());
@@ -65,7 +67,7 @@ std::vector<PursuitFigure> bench_pursuit(device::HeadClient& head, double peak_d
       p[axis] = now < t0 ? 0.0 : target(at);
       v[axis] = now < t0 ? 0.0 : speed(at);
       head.track(p, v, at);
-      next += std::chrono::milliseconds(1);
+      next += std::chrono::milliseconds(5);
       std::this_thread::sleep_until(next);
     }
     const auto samples = head.stop_recording();

@@ -28,8 +28,10 @@ std::unique_ptr<HeadClient> HeadClient::open(const std::string& port, uint16_t t
 
 HeadClient::HeadClient(std::unique_ptr<Session> session, uint16_t telemetry_hz)
     : session_(std::move(session)), telemetry_period_us_(1e6 / std::max<uint16_t>(telemetry_hz, 1)) {
-  session_->subscribe_telemetry(telemetry_hz, [this](const Telemetry& t, double host_time_us) {
-    const double received = static_cast<double>(session_->host_time_us());
+  // The raw pointer: while ~HeadClient resets session_, the I/O thread may still call this.
+  Session* const raw_session = session_.get();
+  session_->subscribe_telemetry(telemetry_hz, [this, raw_session](const Telemetry& t, double host_time_us) {
+    const double received = static_cast<double>(raw_session->host_time_us());
     std::lock_guard<std::mutex> lock(mutex_);
     latest_ = {host_time_us, received, t};
     ++received_;
