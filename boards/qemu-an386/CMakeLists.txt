@@ -2,7 +2,7 @@
 # (polled, or receiving by interrupt), SysTick timing and semihosting exit. Test and
 # measurement images link this; headkit_head_qemu is the head controller itself.
 add_library(headkit_board_qemu_an386 STATIC startup.cpp board.cpp)
-target_include_directories(headkit_board_qemu_an386 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(headkit_board_qemu_an386 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_options(headkit_board_qemu_an386 PRIVATE -ffreestanding)
 headkit_strict(headkit_board_qemu_an386)
 set(HEADKIT_QEMU_AN386_LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/linker.ld CACHE INTERNAL "")

@@ -3,25 +3,16 @@
 #include <stdint.h>
 
 #include "board.hpp"
+#include "cortex_m_runtime.hpp"
 
 extern "C" {
-extern uint32_t __stack_top, __data_start, __data_end, __data_load, __bss_start, __bss_end;
-extern void (*__init_array_start[])();
-extern void (*__init_array_end[])();
+extern uint32_t __stack_top;
 int main();
 void headkit_systick_handler();
 void headkit_uart0_rx_handler();
 
 [[noreturn]] void headkit_reset() {
-  const uint32_t* src = &__data_load;
-  for (uint32_t* dst = &__data_start; dst < &__data_end;) *dst++ = *src++;
-  for (uint32_t* dst = &__bss_start; dst < &__bss_end;) *dst++ = 0;
-#if defined(__ARM_FP)
-  volatile uint32_t& cpacr = *reinterpret_cast<volatile uint32_t*>(0xE000ED88u);
-  cpacr = cpacr | (0xFu << 20);  // CP10, CP11 full access
-  __asm__ volatile("dsb\n isb" ::: "memory");
-#endif
-  for (auto* f = __init_array_start; f < __init_array_end; ++f) (*f)();
+  headkit::board::start_c_runtime();
   headkit::board::uart_init();
   headkit::board::exit(main());
 }
