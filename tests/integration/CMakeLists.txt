@@ -2,3 +2,15 @@ add_executable(headkit_integration_tests test_session_pty.cpp test_session_fault
 target_link_libraries(headkit_integration_tests PRIVATE headkit::host headkit::protocol GTest::gtest_main util)
 headkit_strict(headkit_integration_tests)
 gtest_discover_tests(headkit_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# Against the firmware in other processes: headkit-sim, and the Cortex-M4 image under QEMU
+# (HEADKIT_QEMU_IMAGE: by default the arm preset's build in build/arm-cortex-m4).
+set(HEADKIT_QEMU_IMAGE "${PROJECT_SOURCE_DIR}/build/arm-cortex-m4/boards/qemu-an386/headkit_head_qemu.elf"
+    CACHE FILEPATH "The QEMU head image the device integration tests run")
+add_executable(headkit_device_tests test_head_devices.cpp)
+target_link_libraries(headkit_device_tests PRIVATE headkit::host headkit_device_process GTest::gtest_main)
+add_dependencies(headkit_device_tests headkit-sim)
+headkit_strict(headkit_device_tests)
+gtest_discover_tests(headkit_device_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
+  ENVIRONMENT "HEADKIT_SIM=$<TARGET_FILE:headkit-sim>;HEADKIT_QEMU_HEAD=${PROJECT_SOURCE_DIR}/tools/qemu-head.sh;HEADKIT_QEMU_IMAGE=${HEADKIT_QEMU_IMAGE}")

@@ -3,10 +3,17 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# Starting a simulated head (headkit-sim, or the QEMU image): the CLI and the device
+# integration tests share it.
+add_library(headkit_device_process STATIC device_process.cpp)
+target_include_directories(headkit_device_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(headkit_device_process PUBLIC headkit::host)
+headkit_strict(headkit_device_process)
+
 add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp
-               commands_device.cpp device_process.cpp servo_bench.cpp)
+               commands_device.cpp servo_bench.cpp)
 set_target_properties(headkit_cli PROPERTIES OUTPUT_NAME headkit)
 # The servo bench compares with the plant model's own time-optimal bound (boards/plant).
-target_link_libraries(headkit_cli PRIVATE headkit::host headkit_plant CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(headkit_cli PRIVATE headkit::host headkit_device_process headkit_plant CLI11::CLI11 nlohmann_json::nlohmann_json)
 headkit_strict(headkit_cli)
 install(TARGETS headkit_cli RUNTIME DESTINATION bin)

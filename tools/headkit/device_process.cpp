@@ -75,13 +75,14 @@ std::vector<std::string> command_for(DeviceProcess::Kind kind) {
 
 bool DeviceProcess::available(Kind kind) { return !command_for(kind).empty(); }
 
-DeviceProcess::DeviceProcess(Kind kind) {
-  const std::vector<std::string> cmd = command_for(kind);
+DeviceProcess::DeviceProcess(Kind kind, const std::vector<std::string>& extra_args) {
+  std::vector<std::string> cmd = command_for(kind);
   if (cmd.empty()) {
     throw Error(kind == Kind::sim ? "cannot find headkit-sim (set HEADKIT_SIM to its path)"
                                   : "cannot start the QEMU image: qemu-system-arm or tools/qemu-head.sh not found "
                                     "(install qemu-system-arm, or set HEADKIT_QEMU_HEAD to the script)");
   }
+  cmd.insert(cmd.end(), extra_args.begin(), extra_args.end());
   description_ = kind == Kind::sim ? "headkit-sim"
                  : kind == Kind::qemu ? "QEMU mps2-an386"
                                       : "QEMU mps2-an386 -icount shift=0";

@@ -16,7 +16,8 @@ class DeviceProcess {
   enum class Kind { sim, qemu, qemu_counting };
   // Finds the program (next to this executable, in the build tree, or on PATH), starts it
   // and waits up to 60 s for its port (the QEMU script may build the image first).
-  explicit DeviceProcess(Kind kind);
+  // `extra_args` go to the program (headkit-sim's fault injection, say).
+  explicit DeviceProcess(Kind kind, const std::vector<std::string>& extra_args = {});
   ~DeviceProcess();
   DeviceProcess(const DeviceProcess&) = delete;
   DeviceProcess& operator=(const DeviceProcess&) = delete;

@@ -1,0 +1,210 @@
+// The host against the real firmware core in another process: headkit-sim on a pty and
+// the Cortex-M4 image under qemu-system-arm on a pty, through the same tests. Protocol
+// and servo: handshake, a saccade settling on time, limits refused on both sides, the
+// link lost mid-saccade, garbage on the line during motion, a host of another schema.
+// The QEMU half needs the image (built by the Cortex-M4 cross build; tools/test.sh builds
+// it first and sets HEADKIT_REQUIRE_QEMU=1, so there a missing image fails).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <thread>
+
+#include "device_process.hpp"
+#include "headkit/device/head_client.hpp"
+
+namespace headkit::device {
+namespace {
+
+using cli::DeviceProcess;
+using namespace std::chrono_literals;
+
+bool qemu_image_present() {
+  const char* image = std::getenv("HEADKIT_QEMU_IMAGE");
+  return image != nullptr && access(image, R_OK) == 0;
+}
+
+class HeadDevice : public testing::TestWithParam<DeviceProcess::Kind> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == DeviceProcess::Kind::qemu && !(qemu_image_present() && DeviceProcess::available(GetParam()))) {
+      if (std::getenv("HEADKIT_REQUIRE_QEMU")) FAIL() << "HEADKIT_REQUIRE_QEMU is set but the QEMU image cannot run";
+      GTEST_SKIP() << "no QEMU image (set HEADKIT_QEMU_IMAGE, build it with the arm preset)";
+    }
+    device_ = std::make_unique<DeviceProcess>(GetParam());
+  }
+  std::unique_ptr<HeadClient> connect(const SessionOptions& options = {}) {
+    return HeadClient::open(device_->port(), 1000, options);
+  }
+  std::unique_ptr<DeviceProcess> device_;
+};
+
+TEST_P(HeadDevice, IdentifiesItselfWithTheSameSchemaAndThreeAxes) {
+  auto head = connect();
+  EXPECT_TRUE(head->session().schema_matches());
+  const HeadStatus st = head->status();
+  EXPECT_EQ(st.board, GetParam() == DeviceProcess::Kind::sim ? "headkit-sim" : "qemu-an386");
+  EXPECT_EQ(st.loop_rate_hz, 10000u);
+  EXPECT_EQ(st.axes[0].name, "alt");
+  EXPECT_EQ(st.axes[2].name, "az_right");
+  for (const auto& a : st.axes) EXPECT_EQ(a.state, protocol::AxisState::disabled);
+  EXPECT_NEAR(head->max_deg(1), 40.0, 1e-6);
+}
+
+TEST_P(HeadDevice, ASaccadeSettlesWithinTheTarget) {
+  auto head = connect();
+  head->enable();
+  head->move_to({10, -10, 20});
+  const MoveResult r = head->wait_settled(0.05);
+  EXPECT_LE(r.settle_ms, 70.0);  // 20 deg on az_right: <= 70 ms
+  EXPECT_GT(r.settle_ms, 30.0);  // and no faster than the plant allows
+  EXPECT_NEAR(r.final.axes[0].position_deg, 10, 0.05);
+  EXPECT_NEAR(r.final.axes[1].position_deg, -10, 0.05);
+  EXPECT_NEAR(r.final.axes[2].position_deg, 20, 0.05);
+}
+
+TEST_P(HeadDevice, ATargetBeyondALimitIsRefusedByTheHostAndByTheFirmware) {
+  auto head = connect();
+  head->enable();
+  try {
+    head->move_to({0, 41, 0});
+    FAIL() << "a 41 deg azimuth must be refused";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("az_left target 41"), std::string::npos) << e.what();
+  }
+  // Sent anyway, bypassing the host's check: the firmware refuses it and reports it.
+  protocol::AxisTargets t;
+  t.angle[1] = steps_of_deg(41);
+  head->session().send_setpoint(t);
+  std::this_thread::sleep_for(200ms);
+  const HeadStatus st = head->status();
+  EXPECT_NEAR(st.axes[1].position_deg, 0.0, 0.01);
+  bool rejected = false;
+  for (const auto& f : head->session().take_fault_reports()) {
+    rejected |= f.code == static_cast<uint8_t>(protocol::FaultCode::target_rejected) && f.axis == 1;
+  }
+  EXPECT_TRUE(rejected);
+}
+
+TEST_P(HeadDevice, LinkLostMidSaccadeStopsTheHeadUnderControl) {
+  {
+    auto head = connect();
+    head->enable();
+    protocol::SetTrajectory slow;  // 30 deg at 40 deg/s: most of a second
+    slow.axis = 2;
+    slow.max_velocity = static_cast<int32_t>(40.0 / 360.0 * 4294967296.0 / 1000.0);
+    slow.max_acceleration = static_cast<int32_t>(2000.0 / 360.0 * 4294967296.0 / 1e6);
+    head->session().command(slow);
+    head->move_to({0, 0, 30});
+    std::this_thread::sleep_for(150ms);
+    EXPECT_EQ(head->status().axes[2].state, protocol::AxisState::moving);
+  }  // the host goes away mid-saccade: no more frames, not even keepalives
+  std::this_thread::sleep_for(700ms);
+  auto head = connect();
+  const HeadStatus st = head->status();
+  EXPECT_EQ(st.axes[2].state, protocol::AxisState::holding);
+  EXPECT_LT(st.axes[2].position_deg, 25.0);  // stopped: at 40 deg/s it would be at 30 by now
+  EXPECT_GT(st.axes[2].position_deg, 5.0);
+  EXPECT_NEAR(st.axes[2].velocity_dps, 0.0, 0.5);
+}
+
+TEST_P(HeadDevice, GarbageOnTheLineDuringMotionIsCountedAndChangesNothing) {
+  auto head = connect();
+  head->enable();
+  const protocol::Stats before = head->session().request_stats();
+  // A second writer on the same pty: bursts of random bytes, each ending in a delimiter.
+  const int fd = ::open(device_->port().c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_GE(fd, 0);
+  std::mt19937 rng(7);
+  head->move_to({-15, 12, -12});
+  for (int i = 0; i < 20; ++i) {
+    uint8_t junk[24];
+    for (auto& b : junk) b = static_cast<uint8_t>(rng() | 1);  // no zero inside a burst
+    junk[23] = 0;
+    ASSERT_EQ(::write(fd, junk, sizeof junk), static_cast<ssize_t>(sizeof junk));
+    std::this_thread::sleep_for(2ms);
+  }
+  ::close(fd);
+  const MoveResult r = head->wait_settled(0.05);
+  EXPECT_LE(r.settle_ms, 70.0);
+  EXPECT_NEAR(r.final.axes[0].position_deg, -15, 0.05);
+  const protocol::Stats after = head->session().request_stats();
+  const uint32_t bad = (after.rx_bad_crc + after.rx_bad_stuffing + after.rx_too_short) -
+                       (before.rx_bad_crc + before.rx_bad_stuffing + before.rx_too_short);
+  EXPECT_GE(bad, 15u);  // most bursts were seen and counted (some may merge with a frame)
+}
+
+TEST_P(HeadDevice, AHostOfAnotherSchemaCannotEnableTheMotors) {
+  SessionOptions other;
+  other.host_schema_hash = protocol::kSchemaHash ^ 0x5a5a5a5au;
+  auto head = connect(other);
+  EXPECT_FALSE(head->session().schema_matches());
+  EXPECT_THROW(head->enable(), CommandRefused);  // the host refuses first
+  protocol::Enable e;
+  e.axis_mask = 7;
+  try {
+    head->session().command(e);  // and the firmware refuses too
+    FAIL() << "the firmware enabled the motors for another schema";
+  } catch (const CommandRefused& r) {
+    EXPECT_EQ(r.reason(), protocol::NakReason::schema_mismatch);
+  }
+  for (const auto& a : head->status().axes) EXPECT_EQ(a.state, protocol::AxisState::disabled);
+}
+
+INSTANTIATE_TEST_SUITE_P(SimAndQemu, HeadDevice, testing::Values(DeviceProcess::Kind::sim, DeviceProcess::Kind::qemu),
+                         [](const testing::TestParamInfo<DeviceProcess::Kind>& p) {
+                           return p.param == DeviceProcess::Kind::sim ? "sim" : "qemu";
+                         });
+
+TEST(HeadSim, AStuckEncoderFaultsAndTheMotorsGoOff) {
+  DeviceProcess sim(DeviceProcess::Kind::sim, {"--freeze-encoder", "0", "--after-ms", "0"});
+  auto head = HeadClient::open(sim.port(), 1000);
+  head->enable();
+  head->move_to({20, 0, 0});
+  try {
+    head->wait_settled(0.05, 2s);
+    FAIL() << "a frozen encoder must fault";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("encoder"), std::string::npos) << e.what();
+  }
+  const HeadStatus st = head->status();
+  for (const auto& a : st.axes) {
+    EXPECT_EQ(a.state, protocol::AxisState::fault);
+    EXPECT_EQ(a.effort_percent, 0);
+  }
+  ASSERT_FALSE(st.faults.empty());
+  EXPECT_EQ(st.faults[0], "encoder");
+}
+
+TEST(HeadSim, PursuitOfA30DegPerSecondSinusoidOverThePty) {
+  DeviceProcess sim(DeviceProcess::Kind::sim);
+  auto head = HeadClient::open(sim.port(), 1000);
+  head->enable();
+  const double t0 = static_cast<double>(head->session().host_time_us()) + 5000.0;
+  const double w = 2 * 3.14159265358979 * 0.5, amplitude = 30.0 / w;
+  head->start_recording();
+  auto next = std::chrono::steady_clock::now();
+  while (static_cast<double>(head->session().host_time_us()) < t0 + 2.5e6) {
+    const double at = std::max(static_cast<double>(head->session().host_time_us()), t0);
+    head->track({0, amplitude * std::sin(w * (at - t0) * 1e-6), 0}, {0, 30.0 * std::cos(w * (at - t0) * 1e-6), 0}, at);
+    next += 5ms;
+    std::this_thread::sleep_until(next);
+  }
+  const auto samples = head->stop_recording();
+  double sum = 0;
+  int n = 0;
+  for (const auto& s : samples) {
+    if (s.host_time_us < t0 + 0.5e6 || s.host_time_us > t0 + 2.5e6) continue;
+    const double e = deg_of_steps(s.telemetry.position[1]) - amplitude * std::sin(w * (s.host_time_us - t0) * 1e-6);
+    sum += e * e;
+    ++n;
+  }
+  ASSERT_GT(n, 1000);
+  EXPECT_LE(std::sqrt(sum / n), 0.05);
+}
+
+}  // namespace
+}  // namespace headkit::device
