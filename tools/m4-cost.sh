@@ -13,3 +13,7 @@ echo "== instructions per call (mps2-an386, -icount shift=0, mean of 20000 calls
 timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial stdio -icount shift=0 \
   -semihosting-config enable=on,target=native -kernel build/arm/tests/bench/m4/headkit_m4_cost.elf |
   tr -d '\r' | awk '$1 == "cost" && $2 != "done" { printf "  %-22s %6d\n", $2, $3 }'
+echo "== the firmware's control tick, three axes (saccades then pursuit, telemetry at 1 kHz; 20000 ticks)"
+timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial stdio -icount shift=0 \
+  -semihosting-config enable=on,target=native -kernel build/arm/tests/bench/m4/headkit_m4_tick_cost.elf |
+  tr -d '\r' | grep '^tick mean'

@@ -1,15 +1,26 @@
 #!/usr/bin/env bash
 # The whole test suite: install what is missing, then
-#   1. Release build, every GoogleTest suite, CLI contract, compile-fail and package tests;
+#   0. the Cortex-M4 cross build first (the QEMU head image the device tests run, the
+#      STM32F405 image with its size check);
+#   1. Release build, every GoogleTest suite, CLI contract, compile-fail and package tests,
+#      the device tests against headkit-sim and the QEMU image;
 #   2. the same suite again built with AddressSanitizer + UndefinedBehaviorSanitizer, and the
 #      protocol's libFuzzer target for a bounded minute;
-#   3. the freestanding parts (shared/) cross-built for Cortex-M4, M3 and M0+, and the
-#      Cortex-M4 cost image run under QEMU (tools/m4-cost.sh prints its figures).
+#   3. the freestanding parts (shared/, protocol/, firmware/) cross-built for Cortex-M3 and
+#      M0+ too, and the Cortex-M4 cost image run under QEMU (tools/m4-cost.sh prints its
+#      figures).
 # Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 bash tools/install-deps.sh
+
+echo "== Cortex-M4 cross build (QEMU head image, STM32F405 image)"
+cmake --preset arm -B build/arm-cortex-m4 -DHEADKIT_ARM_CPU=cortex-m4 >/dev/null
+cmake --build build/arm-cortex-m4 -j"$jobs" | grep 'stm32f405 image' || true
+test -f build/arm-cortex-m4/boards/qemu-an386/headkit_head_qemu.elf
+test -f build/arm-cortex-m4/boards/stm32f405/headkit_head_stm32f405.bin
+export HEADKIT_REQUIRE_QEMU=1  # the device tests may not skip the QEMU half here
 
 echo "== release build and tests"
 cmake --preset release >/dev/null
@@ -24,8 +35,8 @@ ctest --preset asan -j"$jobs"
 echo "== protocol fuzzing (libFuzzer + ASan + UBSan, 60 s over the committed corpus)"
 bash tests/fuzz/run_fuzz.sh "$PWD" build/fuzz 60
 
-echo "== Cortex-M cross builds of the freestanding code"
-for cpu in cortex-m4 cortex-m3 cortex-m0plus; do
+echo "== Cortex-M3 and M0+ cross builds of the freestanding code"
+for cpu in cortex-m3 cortex-m0plus; do
   cmake --preset arm -B "build/arm-$cpu" -DHEADKIT_ARM_CPU="$cpu" >/dev/null
   cmake --build "build/arm-$cpu" -j"$jobs" >/dev/null
   echo "  $cpu: ok"
@@ -34,5 +45,12 @@ timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial stdio
   -semihosting-config enable=on,target=native -kernel build/arm-cortex-m4/tests/bench/m4/headkit_m4_cost.elf |
   tr -d '\r' | grep -q '^cost done$'
 echo "  cortex-m4 cost image: ran under QEMU"
+tick=$(timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial stdio -icount shift=0 \
+  -semihosting-config enable=on,target=native -kernel build/arm-cortex-m4/tests/bench/m4/headkit_m4_tick_cost.elf |
+  tr -d '\r' | grep '^tick mean')
+echo "  control tick: $tick"
+# The issue's budget: <= 25 % of a 168 MHz Cortex-M4 at 10 kHz, in instructions.
+share=$(echo "$tick" | awk '{print $NF}')
+(( share <= 250 )) || { echo "the control tick is over its budget: $share permille"; exit 1; }
 
 echo "all tests passed"

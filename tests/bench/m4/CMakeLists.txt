@@ -12,3 +12,10 @@ headkit_qemu_an386_executable(headkit_m4_cost)
 add_custom_target(size_report
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/arm-size-report.sh $<TARGET_FILE:headkit_shared> $<TARGET_FILE:headkit_m4_cost>
   DEPENDS headkit_m4_cost headkit_shared VERBATIM)
+
+# The control tick of the firmware core for three axes, in instructions (tools/m4-cost.sh).
+add_executable(headkit_m4_tick_cost tick_cost.cpp)
+target_link_libraries(headkit_m4_tick_cost PRIVATE headkit_firmware headkit_plant)
+target_compile_options(headkit_m4_tick_cost PRIVATE -ffreestanding)
+headkit_strict(headkit_m4_tick_cost)
+headkit_qemu_an386_executable(headkit_m4_tick_cost)
