@@ -5,3 +5,12 @@ target_compile_definitions(headkit_cli_tests PRIVATE HEADKIT_CLI_PATH="$<TARGET_
 add_dependencies(headkit_cli_tests headkit_cli)
 headkit_strict(headkit_cli_tests)
 gtest_discover_tests(headkit_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The device commands against headkit-sim.
+add_executable(headkit_cli_device_tests test_cli_device.cpp)
+target_link_libraries(headkit_cli_device_tests PRIVATE headkit_device_process GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(headkit_cli_device_tests PRIVATE HEADKIT_CLI_PATH="$<TARGET_FILE:headkit_cli>"
+  HEADKIT_SIM_DEFAULT="$<TARGET_FILE:headkit-sim>")
+add_dependencies(headkit_cli_device_tests headkit_cli headkit-sim)
+headkit_strict(headkit_cli_device_tests)
+gtest_discover_tests(headkit_cli_device_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

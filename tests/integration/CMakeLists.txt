@@ -10,7 +10,8 @@ set(HEADKIT_QEMU_IMAGE "${PROJECT_SOURCE_DIR}/build/arm-cortex-m4/boards/qemu-an
 add_executable(headkit_device_tests test_head_devices.cpp)
 target_link_libraries(headkit_device_tests PRIVATE headkit::host headkit_device_process GTest::gtest_main)
 add_dependencies(headkit_device_tests headkit-sim)
+# Where the devices are (environment variables of the same names override them).
+target_compile_definitions(headkit_device_tests PRIVATE HEADKIT_SIM_DEFAULT="$<TARGET_FILE:headkit-sim>"
+  HEADKIT_QEMU_HEAD_DEFAULT="${PROJECT_SOURCE_DIR}/tools/qemu-head.sh" HEADKIT_QEMU_IMAGE_DEFAULT="${HEADKIT_QEMU_IMAGE}")
 headkit_strict(headkit_device_tests)
-gtest_discover_tests(headkit_device_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
-  ENVIRONMENT "HEADKIT_SIM=$<TARGET_FILE:headkit-sim>;HEADKIT_QEMU_HEAD=${PROJECT_SOURCE_DIR}/tools/qemu-head.sh;HEADKIT_QEMU_IMAGE=${HEADKIT_QEMU_IMAGE}")
+gtest_discover_tests(headkit_device_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

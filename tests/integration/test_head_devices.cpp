@@ -22,6 +22,14 @@ namespace {
 using cli::DeviceProcess;
 using namespace std::chrono_literals;
 
+// The build's paths, unless the environment names others.
+const bool g_defaults = [] {
+  setenv("HEADKIT_SIM", HEADKIT_SIM_DEFAULT, 0);
+  setenv("HEADKIT_QEMU_HEAD", HEADKIT_QEMU_HEAD_DEFAULT, 0);
+  setenv("HEADKIT_QEMU_IMAGE", HEADKIT_QEMU_IMAGE_DEFAULT, 0);
+  return true;
+}();
+
 bool qemu_image_present() {
   const char* image = std::getenv("HEADKIT_QEMU_IMAGE");
   return image != nullptr && access(image, R_OK) == 0;

@@ -1,0 +1,101 @@
+// The device commands' contract against headkit-sim (started per test): status and move
+// --wait print the documented JSON; bad ports, missing --port and targets beyond a limit
+// fail with one line naming what was wrong.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "device_process.hpp"
+
+namespace {
+
+struct CliResult {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CliResult run(const std::string& args) {
+  static int calls = 0;
+  const std::string stem =
+      ::testing::TempDir() + "/headkit_cli_device_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
+  const std::string cmd = std::string(HEADKIT_CLI_PATH) + " " + args + " >" + stem + ".out 2>" + stem + ".err";
+  const int status = std::system(cmd.c_str());
+  CliResult r{WEXITSTATUS(status), slurp(stem + ".out"), slurp(stem + ".err")};
+  std::remove((stem + ".out").c_str());
+  std::remove((stem + ".err").c_str());
+  return r;
+}
+
+using headkit::cli::DeviceProcess;
+
+const bool g_defaults = [] {
+  setenv("HEADKIT_SIM", HEADKIT_SIM_DEFAULT, 0);  // the build's simulator unless told another
+  return true;
+}();
+
+TEST(CliDevice, StatusPrintsFirmwareProtocolAxesAndFaults) {
+  DeviceProcess sim(DeviceProcess::Kind::sim);
+  const CliResult r = run("--port " + sim.port() + " status --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["firmware"], "headkit-fw 0.5.0");
+  EXPECT_EQ(j["protocol"], 1);
+  ASSERT_EQ(j["axes"].size(), 3u);
+  EXPECT_EQ(j["axes"][0]["name"], "alt");
+  EXPECT_EQ(j["axes"][1]["name"], "az_left");
+  EXPECT_EQ(j["axes"][2]["name"], "az_right");
+  EXPECT_EQ(j["axes"][0]["state"], "disabled");
+  EXPECT_TRUE(j["axes"][0]["position_deg"].is_number());
+  EXPECT_TRUE(j["faults"].is_array());
+}
+
+TEST(CliDevice, MoveWaitsAndReportsTheFinalAxesAndSettleTime) {
+  DeviceProcess sim(DeviceProcess::Kind::sim);
+  const CliResult r = run("--port " + sim.port() + " move 5 -10 10 --wait --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["axes"][0]["position_deg"].get<double>(), 5, 0.05);
+  EXPECT_NEAR(j["axes"][1]["position_deg"].get<double>(), -10, 0.05);
+  EXPECT_NEAR(j["axes"][2]["position_deg"].get<double>(), 10, 0.05);
+  EXPECT_EQ(j["axes"][2]["state"], "holding");
+  EXPECT_GT(j["settle_ms"].get<double>(), 20.0);
+  EXPECT_LT(j["settle_ms"].get<double>(), 60.0);
+  // A second process finds the head where the first left it.
+  const CliResult s = run("--port " + sim.port() + " --json status");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_NEAR(nlohmann::json::parse(s.out)["axes"][1]["position_deg"].get<double>(), -10, 0.05);
+}
+
+TEST(CliDevice, ATargetBeyondALimitIsRefusedWithOneLine) {
+  DeviceProcess sim(DeviceProcess::Kind::sim);
+  const CliResult r = run("--port " + sim.port() + " move 0 0 55 --wait");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("az_right target 55 deg is beyond its soft limits [-40, 40]"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
+TEST(CliDevice, BadPortsAndAMissingPortAreNamed) {
+  CliResult r = run("status");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("give --port P"), std::string::npos) << r.err;
+  r = run("--port /dev/headkit-no-such-port status");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("/dev/headkit-no-such-port"), std::string::npos) << r.err;
+}
+
+}  // namespace
