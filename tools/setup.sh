@@ -9,6 +9,9 @@ cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j"$(nproc)" >/dev/null
+# The Cortex-M4 images (the QEMU head the benchmark measures the control tick on).
+cmake --preset arm -B build/arm-cortex-m4 -DHEADKIT_ARM_CPU=cortex-m4 >/dev/null
+cmake --build build/arm-cortex-m4 -j"$(nproc)" >/dev/null
 build/release/tools/headkit/headkit demo "$@"
 echo
 exec build/release/tools/headkit/headkit bench servo "$@"

@@ -74,7 +74,10 @@ int main() {
     }
     seen = board::periods();
     const uint64_t due = board::ticks_now() / clock_per_tick;
-    if (due > ticks + 50u * ticks_per_ms) ticks = static_cast<uint32_t>(due - 50u * ticks_per_ms);  // after a stall
+    // After a stall of the emulator (the host was busy) run every missed tick: control
+    // time and the plants stay in step, so a streamed target's time stamps stay right.
+    // Only a stall beyond a second is given up on.
+    if (due > ticks + 1000u * ticks_per_ms) ticks = static_cast<uint32_t>(due - 1000u * ticks_per_ms);
     while (ticks < due) {
       head.advance_plants(dt);
       head.set_control_time(++ticks * period_us);

@@ -106,12 +106,14 @@ DeviceProcess::DeviceProcess(Kind kind, const std::vector<std::string>& extra_ar
   stdout_fd_ = pipe_fds[0];
 
   std::string line;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // The QEMU script may first build the image: give it minutes, the simulator seconds.
+  const auto wait = kind == Kind::sim ? std::chrono::seconds(20) : std::chrono::seconds(300);
+  const auto deadline = std::chrono::steady_clock::now() + wait;
   while (line.find('\n') == std::string::npos) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     pollfd p{stdout_fd_, POLLIN, 0};
     if (left.count() <= 0 || poll(&p, 1, static_cast<int>(left.count())) <= 0) {
-      throw Error(description_ + " printed no port within 60 s");
+      throw Error(description_ + " printed no port within " + std::to_string(wait.count()) + " s");
     }
     char c[256];
     const ssize_t n = read(stdout_fd_, c, sizeof c);

@@ -15,7 +15,7 @@ class DeviceProcess {
   // qemu_counting: under -icount shift=0, slower than real time, for instruction counts.
   enum class Kind { sim, qemu, qemu_counting };
   // Finds the program (next to this executable, in the build tree, or on PATH), starts it
-  // and waits up to 60 s for its port (the QEMU script may build the image first).
+  // and waits for its port (20 s; 300 s for QEMU, whose script may build the image first).
   // `extra_args` go to the program (headkit-sim's fault injection, say).
   explicit DeviceProcess(Kind kind, const std::vector<std::string>& extra_args = {});
   ~DeviceProcess();

@@ -99,8 +99,9 @@ int main(int argc, char** argv) {
     clock_gettime(CLOCK_MONOTONIC, &now);
     const double elapsed_s = static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec) - start_s;
     const auto due = static_cast<uint64_t>(elapsed_s * static_cast<double>(loop_hz));
-    // Catch up after a stall, but never by more than 50 ms at once.
-    const uint64_t limit = static_cast<uint64_t>(loop_hz / 20);
+    // Catch up after a stall (every missed tick, so control time and the plants stay in
+    // step and a streamed target's stamps stay right); give up only beyond a second.
+    const uint64_t limit = static_cast<uint64_t>(loop_hz);
     if (due > ticks_done + limit) ticks_done = due - limit;
     while (ticks_done < due) {
       head.step();

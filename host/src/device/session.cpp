@@ -286,12 +286,20 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
 }
 
 void Session::subscribe_telemetry(uint16_t rate_hz, TelemetryHandler handler) {
+  TelemetryRequest r;
+  r.rate_hz = rate_hz;
+  if (rate_hz == 0) {
+    // Stop first, then let go of the handler: every frame sent before the firmware
+    // stopped arrives before its ack, so each still reaches the handler it was sent for.
+    command(r);
+    std::lock_guard<std::mutex> lock(mutex_);
+    telemetry_handler_ = std::move(handler);
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     telemetry_handler_ = std::move(handler);
   }
-  TelemetryRequest r;
-  r.rate_hz = rate_hz;
   command(r);
 }
 
