@@ -98,4 +98,65 @@ TEST(CliDevice, BadPortsAndAMissingPortAreNamed) {
   EXPECT_NE(r.err.find("/dev/headkit-no-such-port"), std::string::npos) << r.err;
 }
 
+TEST(CliDevice, FixateWithTheHeadPutsThePointAtBothImageCentres) {
+  const CliResult r = run("--sim --json fixate 100 -50 1500");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["reprojection_px"]["left"].get<double>(), 0.5);  // 0.05 deg is ~0.9 px
+  EXPECT_LT(j["reprojection_px"]["right"].get<double>(), 0.5);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(j["axes"][a]["position_deg"].get<double>(), j["target_deg"][a].get<double>(), 0.05);
+  }
+  // Without a head it stays the pure computation it was.
+  const CliResult pure = run("--json fixate 100 -50 1500");
+  ASSERT_EQ(pure.exit_code, 0) << pure.err;
+  EXPECT_NEAR(nlohmann::json::parse(pure.out)["alt"].get<double>(), j["target_deg"][0].get<double>(), 1e-9);
+}
+
+TEST(CliDevice, LookCentresAPixelInOneEyeThroughTheFirmware) {
+  const CliResult r = run("--sim --json look 300 200 --eye right");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["axes"][2]["position_deg"].get<double>(), 2.0);  // right of centre: the eye turns right
+  EXPECT_GT(j["axes"][0]["position_deg"].get<double>(), 2.0);  // above it: the head tilts up
+  EXPECT_NEAR(j["axes"][1]["position_deg"].get<double>(), 0.0, 0.01);
+  EXPECT_NEAR(j["axes"][2]["position_deg"].get<double>(), j["target_deg"][2].get<double>(), 0.05);
+}
+
+TEST(CliDevice, StopLatchesAnEStopThatEnableClears) {
+  DeviceProcess sim(DeviceProcess::Kind::sim);
+  CliResult r = run("--port " + sim.port() + " --json stop");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["axes"][0]["state"], "estop");
+  EXPECT_EQ(j["faults"][0], "estop");
+  r = run("--port " + sim.port() + " --json enable");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["axes"][0]["state"], "holding");
+  EXPECT_TRUE(j["faults"].empty());
+  r = run("--port " + sim.port() + " --json disable --axis az-left");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["axes"][1]["state"], "disabled");
+  EXPECT_EQ(j["axes"][2]["state"], "holding");
+  r = run("--port " + sim.port() + " disable --axis neck");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--axis must be all, alt, az-left or az-right, not 'neck'"), std::string::npos) << r.err;
+}
+
+TEST(CliDevice, PortsListsWhatLibserialportSees) {
+  const CliResult r = run("--json ports");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["ports"].is_array());
+  for (const auto& p : j["ports"]) {
+    EXPECT_TRUE(p["name"].is_string());
+    EXPECT_TRUE(p.contains("usb_vid") && p.contains("manufacturer") && p.contains("serial_number"));
+  }
+  const CliResult both = run("--port /dev/null --sim status");
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
+}
+
 }  // namespace

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -13,6 +14,8 @@ namespace headkit::cli {
 struct Context {
   bool json = false;
   std::string port;  // --port: the head's serial port or pty
+  bool sim = false, qemu = false;  // --sim / --qemu: start a simulated head instead
+  bool device() const { return !port.empty() || sim || qemu; }
   // Prints the JSON document with --json, else the text.
   void emit(const Json& document, const std::string& text) const {
     if (json) {
@@ -28,6 +31,8 @@ void add_kinematics_commands(CLI::App& app, Context& ctx);
 void add_vision_commands(CLI::App& app, Context& ctx);
 void add_demo_command(CLI::App& app, Context& ctx);
 void add_device_commands(CLI::App& app, Context& ctx);
+// `fixate` with a head (--port, --sim, --qemu): aim, move, wait, report each eye's error.
+void fixate_with_head(const Context& ctx, const std::array<double, 3>& flange_point_mm);
 
 // Tolerances for matrices typed or pasted on the command line (printed to 6 decimals).
 inline constexpr double kTypedRotationTolerance = 1e-5;

@@ -1,5 +1,7 @@
 // The first device path: status, move, and the servo benchmark (which starts the
 // simulator or the QEMU image itself).
+#include <array>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 
@@ -7,6 +9,7 @@
 #include "device_process.hpp"
 #include "headkit/device/head_client.hpp"
 #include "headkit/error.hpp"
+#include "headkit/headkit.hpp"
 #include "servo_bench.hpp"
 
 namespace headkit::cli {
@@ -44,12 +47,62 @@ std::string status_text(const device::HeadStatus& st) {
   return t.str();
 }
 
+// With --sim / --qemu, the simulated head this process started; it lives as long as the
+// process, so one command's effects are there for the rest of it.
+std::unique_ptr<DeviceProcess>& started_device() {
+  static std::unique_ptr<DeviceProcess> device;
+  return device;
+}
+
 std::unique_ptr<device::HeadClient> connect(const Context& ctx, uint16_t telemetry_hz) {
-  if (ctx.port.empty()) throw InvalidArgument("this command talks to the head: give --port P (a serial port or pty)");
-  return device::HeadClient::open(ctx.port, telemetry_hz);
+  std::string port = ctx.port;
+  if (ctx.sim || ctx.qemu) {
+    auto& device = started_device();
+    if (!device) device = std::make_unique<DeviceProcess>(ctx.sim ? DeviceProcess::Kind::sim : DeviceProcess::Kind::qemu);
+    port = device->port();
+  }
+  if (port.empty()) {
+    throw InvalidArgument("this command talks to the head: give --port P (a serial port or pty), or --sim / --qemu");
+  }
+  return device::HeadClient::open(port, telemetry_hz);
+}
+
+bool any_disabled(const device::HeadStatus& st) {
+  for (const auto& a : st.axes) {
+    if (a.state == protocol::AxisState::disabled) return true;
+  }
+  return false;
+}
+
+Json move_json(const device::MoveResult& r) {
+  Json doc = status_json(r.final);
+  doc["settle_ms"] = r.settle_ms;
+  return doc;
 }
 
 }  // namespace
+
+void fixate_with_head(const Context& ctx, const std::array<double, 3>& p) {
+  const HeadGeometry geometry;
+  const Point<Flange> target(p[0], p[1], p[2]);
+  const HeadAngles aim = fixate(geometry, target);  // throws Unreachable, naming why
+  auto head = connect(ctx, 1000);
+  if (any_disabled(head->status())) head->enable();
+  head->move_to({rad_to_deg(aim.alt_rad), rad_to_deg(aim.az_left_rad), rad_to_deg(aim.az_right_rad)});
+  const device::MoveResult r = head->wait_settled(0.05);
+  // Where the point lands in each eye at the angles the head reached.
+  const HeadAngles reached{deg_to_rad(r.final.axes[0].position_deg), deg_to_rad(r.final.axes[1].position_deg),
+                           deg_to_rad(r.final.axes[2].position_deg)};
+  const Intrinsics camera;
+  const Pixel centre(camera.centre_x_px, camera.centre_y_px);
+  const double left_px = (project(camera, cam_pos<Eye::left>(geometry, reached), target) - centre).norm();
+  const double right_px = (project(camera, cam_pos<Eye::right>(geometry, reached), target) - centre).norm();
+  Json doc = move_json(r);
+  doc["target_deg"] = {rad_to_deg(aim.alt_rad), rad_to_deg(aim.az_left_rad), rad_to_deg(aim.az_right_rad)};
+  doc["reprojection_px"] = {{"left", left_px}, {"right", right_px}};
+  ctx.emit(doc, status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms; the point is " +
+                    fixed(left_px, 3) + " px (left) and " + fixed(right_px, 3) + " px (right) from the centres\n");
+}
 
 void add_device_commands(CLI::App& app, Context& ctx) {
   {
@@ -77,10 +130,7 @@ void add_device_commands(CLI::App& app, Context& ctx) {
     cmd->add_option("--timeout-ms", args->timeout_ms, "give up waiting after this long")->check(CLI::PositiveNumber);
     cmd->callback([&ctx, args] {
       auto head = connect(ctx, 1000);
-      device::HeadStatus st = head->status();
-      bool off = false;
-      for (const auto& a : st.axes) off = off || a.state == protocol::AxisState::disabled;
-      if (off) head->enable();
+      if (any_disabled(head->status())) head->enable();
       head->move_to(args->target);
       if (!args->wait) {
         Json doc{{"target_deg", args->target}, {"sent", true}};
@@ -88,8 +138,87 @@ void add_device_commands(CLI::App& app, Context& ctx) {
         return;
       }
       const device::MoveResult r = head->wait_settled(args->tolerance_deg, std::chrono::milliseconds(args->timeout_ms));
-      Json doc = status_json(r.final);
-      doc["settle_ms"] = r.settle_ms;
+      ctx.emit(move_json(r), status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms\n");
+    });
+  }
+  {
+    auto* cmd = app.add_subcommand("ports", "the serial ports on this machine, with USB VID/PID, manufacturer, serial");
+    cmd->callback([&ctx] {
+      Json ports = Json::array();
+      std::ostringstream text;
+      for (const auto& p : device::list_ports()) {
+        Json j{{"name", p.name}, {"description", p.description}, {"manufacturer", p.manufacturer},
+               {"serial_number", p.serial_number}};
+        j["usb_vid"] = p.usb_vid >= 0 ? Json(p.usb_vid) : Json(nullptr);
+        j["usb_pid"] = p.usb_pid >= 0 ? Json(p.usb_pid) : Json(nullptr);
+        ports.push_back(j);
+        text << p.name << "  " << p.description;
+        if (p.usb_vid >= 0) {
+          char id[16];
+          std::snprintf(id, sizeof id, "%04x:%04x", p.usb_vid, p.usb_pid);
+          text << "  USB " << id;
+        }
+        if (!p.manufacturer.empty()) text << "  " << p.manufacturer;
+        if (!p.serial_number.empty()) text << "  serial " << p.serial_number;
+        text << "\n";
+      }
+      if (ports.empty()) text << "no serial ports (pseudo-terminals such as headkit-sim's are not listed)\n";
+      ctx.emit(Json{{"ports", ports}}, text.str());
+    });
+  }
+  {
+    struct Args {
+      std::string axes = "all";
+    };
+    auto args = std::make_shared<Args>();
+    auto mask_of = [](const std::string& axes) -> uint8_t {
+      if (axes == "all") return 7;
+      if (axes == "alt") return 1;
+      if (axes == "az-left" || axes == "az_left") return 2;
+      if (axes == "az-right" || axes == "az_right") return 4;
+      throw InvalidArgument("--axis must be all, alt, az-left or az-right, not '" + axes + "'");
+    };
+    auto* enable = app.add_subcommand("enable", "switch the motors on; the axes hold where they are");
+    enable->add_option("--axis", args->axes, "all | alt | az-left | az-right");
+    enable->callback([&ctx, args, mask_of] {
+      auto head = connect(ctx, 200);
+      head->enable(mask_of(args->axes));
+      const device::HeadStatus st = head->status();
+      ctx.emit(status_json(st), status_text(st));
+    });
+    auto* disable = app.add_subcommand("disable", "switch the motors off (they coast)");
+    disable->add_option("--axis", args->axes, "all | alt | az-left | az-right");
+    disable->callback([&ctx, args, mask_of] {
+      auto head = connect(ctx, 200);
+      head->disable(mask_of(args->axes));
+      const device::HeadStatus st = head->status();
+      ctx.emit(status_json(st), status_text(st));
+    });
+    auto* stop = app.add_subcommand("stop", "emergency stop: every motor off at once, latched until `enable`");
+    stop->callback([&ctx] {
+      auto head = connect(ctx, 200);
+      head->estop();
+      const device::HeadStatus st = head->status();
+      ctx.emit(status_json(st), status_text(st));
+    });
+  }
+  {
+    struct Args {
+      double x = 0, y = 0;
+      std::string eye = "left";
+    };
+    auto args = std::make_shared<Args>();
+    auto* cmd = app.add_subcommand("look", "centre pixel PX PY (physical x_hat, y_hat) in one eye, and wait");
+    cmd->add_option("PX", args->x, "x_hat, px")->required();
+    cmd->add_option("PY", args->y, "y_hat, px")->required();
+    cmd->add_option("--eye", args->eye, "left | right")->check(CLI::IsMember({"left", "right"}));
+    cmd->callback([&ctx, args] {
+      auto head = connect(ctx, 1000);
+      if (any_disabled(head->status())) head->enable();
+      const auto target = head->look(args->eye == "left" ? Eye::left : Eye::right, args->x, args->y);
+      const device::MoveResult r = head->wait_settled(0.05);
+      Json doc = move_json(r);
+      doc["target_deg"] = target;
       ctx.emit(doc, status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms\n");
     });
   }

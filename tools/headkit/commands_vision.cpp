@@ -14,7 +14,9 @@ void add_vision_commands(CLI::App& app, Context& ctx) {
       bool fixed = false;
     };
     auto args = std::make_shared<Args>();
-    auto* cmd = app.add_subcommand("fixate", "head angles (alt, az_left, az_right) that fixate a FLANGE point X Y Z");
+    auto* cmd = app.add_subcommand("fixate",
+                                   "head angles (alt, az_left, az_right) that fixate a FLANGE point X Y Z; with "
+                                   "--port/--sim/--qemu the head moves there and each eye's error is reported");
     cmd->add_option("X", args->p[0], "mm")->required();
     cmd->add_option("Y", args->p[1], "mm")->required();
     cmd->add_option("Z", args->p[2], "mm")->required();
@@ -22,6 +24,10 @@ void add_vision_commands(CLI::App& app, Context& ctx) {
                   "also run the firmware's fixed-point code and print both, their difference, and how far the "
                   "fixed angles put the point from each image centre");
     cmd->callback([&ctx, args] {
+      if (ctx.device()) {
+        fixate_with_head(ctx, args->p);
+        return;
+      }
       const HeadGeometry head;
       const Point<Flange> target(args->p[0], args->p[1], args->p[2]);
       const HeadAngles a = fixate(head, target);

@@ -93,6 +93,10 @@ DeviceProcess::DeviceProcess(Kind kind, const std::vector<std::string>& extra_ar
   if (pid_ == 0) {
     setpgid(0, 0);  // its own group: stopping it stops QEMU under the script too
     dup2(pipe_fds[1], STDOUT_FILENO);
+    if (kind == Kind::sim) {  // its banner is not this command's output
+      const int null_fd = ::open("/dev/null", O_WRONLY);
+      if (null_fd >= 0) dup2(null_fd, STDERR_FILENO);
+    }
     close(pipe_fds[0]);
     close(pipe_fds[1]);
     std::vector<char*> argv;

@@ -49,7 +49,11 @@ int main(int argc, char** argv) {
   app.fallthrough();
   headkit::cli::Context ctx;
   app.add_flag("--json", ctx.json, "print one JSON document (the scripting contract) instead of text");
-  app.add_option("--port", ctx.port, "the head's serial port or pseudo-terminal (device commands)");
+  auto* port = app.add_option("--port", ctx.port, "the head's serial port or pseudo-terminal (device commands)");
+  auto* sim = app.add_flag("--sim", ctx.sim, "device commands: start the simulated head (headkit-sim) and use it");
+  auto* qemu = app.add_flag("--qemu", ctx.qemu, "device commands: start the Cortex-M4 image under QEMU and use it");
+  port->excludes(sim)->excludes(qemu);
+  sim->excludes(qemu);
 
   headkit::cli::add_kinematics_commands(app, ctx);
   headkit::cli::add_vision_commands(app, ctx);

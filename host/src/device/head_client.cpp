@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "headkit/shared/head_fixed.hpp"
+
 namespace headkit::device {
 
 using namespace protocol;
@@ -161,6 +163,33 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
       return {status_of(s), std::max(0.0, settle_us) / 1000.0};
     }
   }
+}
+
+AxisAngles_deg HeadClient::look(Eye eye, double x_px, double y_px) {
+  if (!std::isfinite(x_px) || !std::isfinite(y_px) || std::fabs(x_px) > 30000 || std::fabs(y_px) > 30000) {
+    throw InvalidArgument("pixel (" + std::to_string(x_px) + ", " + std::to_string(y_px) + ") is not a pixel");
+  }
+  const HeadStatus now = status();
+  const int az_axis = eye == Eye::left ? 1 : 2;
+  fx::Angle alt, az;
+  const fx::Pixel pixel{fx::Pixels::from_double(x_px), fx::Pixels::from_double(y_px)};
+  fx::centre_pixel(fx::Camera::report(), fx::Angle::from_degrees(now.axes[0].position_deg),
+                   fx::Angle::from_degrees(now.axes[az_axis].position_deg), pixel, alt, az);
+  AxisAngles_deg target{now.axes[0].position_deg, now.axes[1].position_deg, now.axes[2].position_deg};
+  target[0] = alt.to_degrees();
+  target[az_axis] = az.to_degrees();
+  check_target(target);
+  FixationTarget f;
+  f.eye = eye == Eye::left ? 0 : 1;
+  f.pixel_x = pixel.x.raw;
+  f.pixel_y = pixel.y.raw;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    target_deg_ = target;
+    target_sent_host_us_ = static_cast<double>(session_->host_time_us());
+  }
+  session_->send_setpoint(f);
+  return target;
 }
 
 void HeadClient::track(const AxisAngles_deg& position, const AxisAngles_deg& velocity_dps, double at_host_us) {

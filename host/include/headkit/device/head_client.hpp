@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "headkit/device/session.hpp"
+#include "headkit/shared/eye.hpp"
 #include "headkit/protocol/head_state.hpp"
 
 namespace headkit::device {
@@ -82,6 +83,10 @@ class HeadClient {
   // Waits until every axis holds within tolerance of the last move's target; throws
   // DeviceTimeout (naming the axes still off) or Error on a fault.
   MoveResult wait_settled(double tolerance_deg = 0.05, std::chrono::milliseconds timeout = std::chrono::seconds(3));
+  // Centres pixel (x_hat, y_hat) in one eye: the firmware turns it into angles with the
+  // shared fixed-point code (fixation_target). wait_settled() then waits for the angles
+  // the same code gives from the position this call saw; returns those angles.
+  AxisAngles_deg look(Eye eye, double x_px, double y_px);
   // A pursuit target: where the axes are at host time `at_host_us` and how fast they move.
   void track(const AxisAngles_deg& position, const AxisAngles_deg& velocity_dps, double at_host_us);
 
