@@ -122,6 +122,12 @@ bool uart_read(uint8_t& byte) {
 
 uint32_t uart_rx_overruns() { return g_rx_overruns; }
 
+bool uart_write_now(uint8_t byte) {
+  if (uart0().state & 1u) return false;
+  uart0().data = byte;
+  return true;
+}
+
 bool uart_try_write(uint8_t byte) {
   for (int spins = 0; uart0().state & 1u; ++spins) {
     if (spins > 10000) return false;

@@ -31,6 +31,8 @@ bool uart_read(uint8_t& byte);
 uint32_t uart_rx_overruns();
 // Writes without waiting forever: false if the UART stayed full (no one is reading).
 bool uart_try_write(uint8_t byte);
+// One byte if the UART can take it now (never waits): false when it is full.
+bool uart_write_now(uint8_t byte);
 
 // Sleeps until the next interrupt.
 inline void wait_for_interrupt() { __asm__ volatile("wfi"); }

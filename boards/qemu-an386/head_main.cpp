@@ -33,10 +33,21 @@ class QemuHead final : public firmware::Board {
     enabled_[axis] = enabled;
     duty_[axis] = duty;
   }
+  // Queued, never waited for: QEMU's UART drains into the pty at its own pace (slowly,
+  // once the pty has been full), and a core spinning on it would fall behind real time.
+  // What does not fit is dropped (telemetry is sequence-numbered, so the host counts it).
   void serial_write(const uint8_t* bytes, size_t size) override {
     for (size_t i = 0; i < size; ++i) {
-      if (!board::uart_try_write(bytes[i])) ++tx_dropped_;
+      if (tx_head_ - tx_tail_ >= sizeof tx_ring_) {
+        ++tx_dropped_;
+        continue;
+      }
+      tx_ring_[tx_head_++ % sizeof tx_ring_] = bytes[i];
     }
+    pump_tx();
+  }
+  void pump_tx() {
+    while (tx_tail_ != tx_head_ && board::uart_write_now(tx_ring_[tx_tail_ % sizeof tx_ring_])) ++tx_tail_;
   }
   void kick_watchdog() override {}  // the board model has no watchdog worth arming
   bool estop_input() override { return false; }
@@ -45,7 +56,8 @@ class QemuHead final : public firmware::Board {
   plant::GearmotorPlant plants_[3];
   bool enabled_[3] = {};
   float duty_[3] = {};
-  uint32_t tx_dropped_ = 0;
+  uint8_t tx_ring_[4096] = {};
+  uint32_t tx_head_ = 0, tx_tail_ = 0, tx_dropped_ = 0;
   uint32_t control_time_us_ = 0;
 };
 
@@ -68,6 +80,7 @@ int main() {
   for (;;) {
     uint8_t byte;
     while (board::uart_read(byte)) core.on_byte(byte);
+    head.pump_tx();
     if (board::periods() == seen) {
       board::wait_for_interrupt();
       continue;
