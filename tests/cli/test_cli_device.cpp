@@ -159,4 +159,52 @@ TEST(CliDevice, PortsListsWhatLibserialportSees) {
   EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
 }
 
+TEST(CliDevice, TelemetryWritesCsvAndJsonLinesAtTheRequestedRate) {
+  const std::string csv = ::testing::TempDir() + "/headkit_telemetry_" + std::to_string(getpid()) + ".csv";
+  CliResult r = run("--sim telemetry --rate 200 --seconds 1 --format csv --output " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("host_time_us,alt_deg,alt_velocity_dps", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_GT(rows, 150);  // 200 Hz for a second, less start-up
+  EXPECT_LT(rows, 230);
+  std::remove(csv.c_str());
+  r = run("--sim telemetry --rate 50 --seconds 0.5 --format jsonl");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  ASSERT_TRUE(std::getline(lines, line));
+  const auto j = nlohmann::json::parse(line);
+  EXPECT_EQ(j["axes"][1]["name"], "az_left");
+  EXPECT_EQ(j["axes"][1]["state"], "disabled");
+  r = run("--sim telemetry --format xml --seconds 0.1");
+  EXPECT_NE(r.exit_code, 0);
+}
+
+TEST(CliDevice, TrackFollowsPointsFromStdinAndEndsOnTheLast) {
+  const std::string input = ::testing::TempDir() + "/headkit_track_" + std::to_string(getpid()) + ".txt";
+  {
+    std::ofstream out(input);
+    for (int i = 0; i <= 50; ++i) out << 4.0 * i << " -50 1500\n";  // the last is (200, -50, 1500)
+  }
+  CliResult r = run("--sim --json track < " + input);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["targets"], 51);
+  const CliResult aim = run("--json fixate 200 -50 1500");
+  const auto a = nlohmann::json::parse(aim.out);
+  EXPECT_NEAR(j["final"][0]["position_deg"].get<double>(), a["alt"].get<double>(), 0.05);
+  EXPECT_NEAR(j["final"][1]["position_deg"].get<double>(), a["az_left"].get<double>(), 0.05);
+  {
+    std::ofstream out(input);
+    out << "0 -50 1500\n4 five 6\n";
+  }
+  r = run("--sim track < " + input);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("line 2 is '4 five 6', not three numbers X Y Z"), std::string::npos) << r.err;
+  std::remove(input.c_str());
+}
+
 }  // namespace

@@ -4,9 +4,11 @@
 #include <CLI/CLI.hpp>
 #include <array>
 #include <functional>
+#include <memory>
 #include <iostream>
 #include <string>
 
+#include "headkit/device/head_client.hpp"
 #include "output.hpp"
 
 namespace headkit::cli {
@@ -31,6 +33,9 @@ void add_kinematics_commands(CLI::App& app, Context& ctx);
 void add_vision_commands(CLI::App& app, Context& ctx);
 void add_demo_command(CLI::App& app, Context& ctx);
 void add_device_commands(CLI::App& app, Context& ctx);
+void add_stream_commands(CLI::App& app, Context& ctx);
+// The head named by --port, or the one --sim / --qemu started (once per process).
+std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz);
 // `fixate` with a head (--port, --sim, --qemu): aim, move, wait, report each eye's error.
 void fixate_with_head(const Context& ctx, const std::array<double, 3>& flange_point_mm);
 

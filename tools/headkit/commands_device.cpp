@@ -54,7 +54,9 @@ std::unique_ptr<DeviceProcess>& started_device() {
   return device;
 }
 
-std::unique_ptr<device::HeadClient> connect(const Context& ctx, uint16_t telemetry_hz) {
+}  // namespace
+
+std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz) {
   std::string port = ctx.port;
   if (ctx.sim || ctx.qemu) {
     auto& device = started_device();
@@ -65,6 +67,12 @@ std::unique_ptr<device::HeadClient> connect(const Context& ctx, uint16_t telemet
     throw InvalidArgument("this command talks to the head: give --port P (a serial port or pty), or --sim / --qemu");
   }
   return device::HeadClient::open(port, telemetry_hz);
+}
+
+namespace {
+
+std::unique_ptr<device::HeadClient> connect(const Context& ctx, uint16_t telemetry_hz) {
+  return connect_head(ctx, telemetry_hz);
 }
 
 bool any_disabled(const device::HeadStatus& st) {
