@@ -207,4 +207,20 @@ TEST(CliDevice, TrackFollowsPointsFromStdinAndEndsOnTheLast) {
   std::remove(input.c_str());
 }
 
+TEST(CliDevice, FlashSaysClearlyWhatIsMissing) {
+  CliResult r = run("flash /nonexistent/headkit.elf");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("no firmware image at /nonexistent/headkit.elf"), std::string::npos) << r.err;
+  // An image that exists, on a machine without a probe (CI): no tool, or no probe, named.
+  const std::string fake = ::testing::TempDir() + "/headkit_flash_" + std::to_string(getpid()) + ".elf";
+  { std::ofstream(fake) << "not really an image"; }
+  r = run("flash " + fake);
+  EXPECT_NE(r.exit_code, 0);
+  const bool named = r.err.find("neither openocd nor st-flash is installed") != std::string::npos ||
+                     r.err.find("no ST-LINK probe found") != std::string::npos ||
+                     r.err.find("failed") != std::string::npos;
+  EXPECT_TRUE(named) << r.err;
+  std::remove(fake.c_str());
+}
+
 }  // namespace

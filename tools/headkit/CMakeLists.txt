@@ -11,7 +11,7 @@ target_link_libraries(headkit_device_process PUBLIC headkit::host)
 headkit_strict(headkit_device_process)
 
 add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp
-               commands_device.cpp commands_stream.cpp servo_bench.cpp)
+               commands_device.cpp commands_stream.cpp command_flash.cpp servo_bench.cpp)
 set_target_properties(headkit_cli PROPERTIES OUTPUT_NAME headkit)
 # The servo bench compares with the plant model's own time-optimal bound (boards/plant).
 target_link_libraries(headkit_cli PRIVATE headkit::host headkit_device_process headkit_plant CLI11::CLI11 nlohmann_json::nlohmann_json)

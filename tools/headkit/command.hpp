@@ -34,6 +34,7 @@ void add_vision_commands(CLI::App& app, Context& ctx);
 void add_demo_command(CLI::App& app, Context& ctx);
 void add_device_commands(CLI::App& app, Context& ctx);
 void add_stream_commands(CLI::App& app, Context& ctx);
+void add_flash_command(CLI::App& app, Context& ctx);
 // The head named by --port, or the one --sim / --qemu started (once per process).
 std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz);
 // `fixate` with a head (--port, --sim, --qemu): aim, move, wait, report each eye's error.
