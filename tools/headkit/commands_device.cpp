@@ -2,6 +2,7 @@
 // simulator or the QEMU image itself).
 #include <array>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -186,29 +187,24 @@ void add_device_commands(CLI::App& app, Context& ctx) {
       if (axes == "az-right" || axes == "az_right") return 4;
       throw InvalidArgument("--axis must be all, alt, az-left or az-right, not '" + axes + "'");
     };
-    auto* enable = app.add_subcommand("enable", "switch the motors on; the axes hold where they are");
-    enable->add_option("--axis", args->axes, "all | alt | az-left | az-right");
-    enable->callback([&ctx, args, mask_of] {
-      auto head = connect(ctx, 200);
-      head->enable(mask_of(args->axes));
-      const device::HeadStatus st = head->status();
-      ctx.emit(status_json(st), status_text(st));
-    });
-    auto* disable = app.add_subcommand("disable", "switch the motors off (they coast)");
-    disable->add_option("--axis", args->axes, "all | alt | az-left | az-right");
-    disable->callback([&ctx, args, mask_of] {
-      auto head = connect(ctx, 200);
-      head->disable(mask_of(args->axes));
-      const device::HeadStatus st = head->status();
-      ctx.emit(status_json(st), status_text(st));
-    });
-    auto* stop = app.add_subcommand("stop", "emergency stop: every motor off at once, latched until `enable`");
-    stop->callback([&ctx] {
-      auto head = connect(ctx, 200);
-      head->estop();
-      const device::HeadStatus st = head->status();
-      ctx.emit(status_json(st), status_text(st));
-    });
+    // Each does one thing to the head, then prints its status.
+    auto motor_command = [&](const char* name, const char* help, bool takes_axis,
+                             std::function<void(device::HeadClient&, uint8_t)> action) {
+      auto* cmd = app.add_subcommand(name, help);
+      if (takes_axis) cmd->add_option("--axis", args->axes, "all | alt | az-left | az-right");
+      cmd->callback([&ctx, args, mask_of, action] {
+        auto head = connect(ctx, 200);
+        action(*head, mask_of(args->axes));
+        const device::HeadStatus st = head->status();
+        ctx.emit(status_json(st), status_text(st));
+      });
+    };
+    motor_command("enable", "switch the motors on; the axes hold where they are", true,
+                  [](device::HeadClient& h, uint8_t mask) { h.enable(mask); });
+    motor_command("disable", "switch the motors off (they coast)", true,
+                  [](device::HeadClient& h, uint8_t mask) { h.disable(mask); });
+    motor_command("stop", "emergency stop: every motor off at once, latched until `enable`", false,
+                  [](device::HeadClient& h, uint8_t) { h.estop(); });
   }
   {
     struct Args {
