@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -111,6 +112,26 @@ TEST(CliDevice, FixateWithTheHeadPutsThePointAtBothImageCentres) {
   const CliResult pure = run("--json fixate 100 -50 1500");
   ASSERT_EQ(pure.exit_code, 0) << pure.err;
   EXPECT_NEAR(nlohmann::json::parse(pure.out)["alt"].get<double>(), j["target_deg"][0].get<double>(), 1e-9);
+}
+
+TEST(CliDevice, FixateALabPointFromTheRobotsLocation) {
+  const CliResult pure = run("--json fixate 700 1500 900 --lab");
+  ASSERT_EQ(pure.exit_code, 0) << pure.err;
+  const auto p = nlohmann::json::parse(pure.out);
+  const CliResult init = run("--json fixate 700 1500 900 --lab --loc 650 190.13 975 90 -90 0");
+  EXPECT_NEAR(nlohmann::json::parse(init.out)["alt"].get<double>(), p["alt"].get<double>(), 1e-9);  // INIT is the default
+  const CliResult moved = run("--json fixate 700 1500 900 --lab --loc 650 190.13 1075 90 -90 0");
+  ASSERT_EQ(moved.exit_code, 0) << moved.err;
+  EXPECT_GT(std::fabs(nlohmann::json::parse(moved.out)["alt"].get<double>() - p["alt"].get<double>()), 1.0);
+  const CliResult head = run("--sim --json fixate 700 1500 900 --lab");
+  ASSERT_EQ(head.exit_code, 0) << head.err;
+  const auto h = nlohmann::json::parse(head.out);
+  EXPECT_NEAR(h["target_deg"][0].get<double>(), p["alt"].get<double>(), 1e-9);
+  EXPECT_LT(h["reprojection_px"]["left"].get<double>(), 0.5);
+  EXPECT_LT(h["reprojection_px"]["right"].get<double>(), 0.5);
+  const CliResult stray = run("fixate 1 2 3 --loc 1 2 3 4 5 6");
+  EXPECT_NE(stray.exit_code, 0);
+  EXPECT_NE(stray.err.find("--loc goes with --lab"), std::string::npos) << stray.err;
 }
 
 TEST(CliDevice, LookCentresAPixelInOneEyeThroughTheFirmware) {

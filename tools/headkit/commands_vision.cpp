@@ -1,6 +1,7 @@
 // fixate, project, stereo.
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "command.hpp"
 #include "headkit/headkit.hpp"
@@ -11,7 +12,8 @@ void add_vision_commands(CLI::App& app, Context& ctx) {
   {
     struct Args {
       std::array<double, 3> p{};
-      bool fixed = false;
+      bool fixed = false, lab = false;
+      std::vector<double> loc;
     };
     auto args = std::make_shared<Args>();
     auto* cmd = app.add_subcommand("fixate",
@@ -23,7 +25,21 @@ void add_vision_commands(CLI::App& app, Context& ctx) {
     cmd->add_flag("--fixed", args->fixed,
                   "also run the firmware's fixed-point code and print both, their difference, and how far the "
                   "fixed angles put the point from each image centre");
+    cmd->add_flag("--lab", args->lab, "X Y Z is a LAB point, seen from the robot's location (--loc)");
+    cmd->add_option("--loc", args->loc, "the robot's TOOL location X Y Z O A T (mm, deg; default INIT)")
+        ->expected(6);
     cmd->callback([&ctx, args] {
+      if (!args->loc.empty() && !args->lab) throw InvalidArgument("--loc goes with --lab");
+      if (args->lab) {
+        // The simulated arm at the given location (TOOL = NULLTOOL), the point into FLANGE.
+        RobotConfig robot;
+        if (!args->loc.empty()) {
+          robot.move_to(ValLocation::from_degrees({args->loc[0], args->loc[1], args->loc[2], args->loc[3],
+                                                   args->loc[4], args->loc[5]}));
+        }
+        const Point<Flange> f = robot.lab_in_flange() * Point<Lab>(args->p[0], args->p[1], args->p[2]);
+        args->p = {f.x(), f.y(), f.z()};
+      }
       if (ctx.device()) {
         fixate_with_head(ctx, args->p);
         return;
