@@ -116,7 +116,10 @@ TEST_P(HeadDevice, LinkLostMidSaccadeStopsTheHeadUnderControl) {
   EXPECT_EQ(st.axes[2].state, protocol::AxisState::holding);
   EXPECT_LT(st.axes[2].position_deg, 25.0);  // stopped: at 40 deg/s it would be at 30 by now
   EXPECT_GT(st.axes[2].position_deg, 5.0);
-  EXPECT_NEAR(st.axes[2].velocity_dps, 0.0, 0.5);
+  // At rest: it stays where it stopped. (One frame's velocity is no test of that: the
+  // encoder observer's estimate flickers by a degree per second as a count comes and goes.)
+  std::this_thread::sleep_for(200ms);
+  EXPECT_NEAR(head->status().axes[2].position_deg, st.axes[2].position_deg, 0.01);
 }
 
 TEST_P(HeadDevice, GarbageOnTheLineDuringMotionIsCountedAndChangesNothing) {
