@@ -160,18 +160,7 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
       // A target that jumped away (a new stream, a late or mistimed stamp) is never
       // stepped to: it is caught by a saccade within the limits, then tracked again.
       if (abs_f(p - a.ref.position_rad) > config_.pursuit_capture_rad) {
-        const float lead = time_optimal_duration(abs_f(p - a.ref.position_rad), a.config.motion);
-        const float aim = clamp(p + v * lead, a.config.soft.min_rad, a.config.soft.max_rad);
-        TrapezoidalTrajectory plan;
-        if (plan.plan(a.ref.position_rad, a.ref.velocity_rad_s, aim, a.config.motion) &&
-            a.config.soft.contains(plan.min_position()) && a.config.soft.contains(plan.max_position())) {
-          a.trajectory = plan;
-          a.trajectory_time_s = 0;
-          a.state = AxisState::moving;
-          a.pursuit_pending = true;
-        } else {
-          start_controlled_stop(a);
-        }
+        if (!start_catch_up(a, p, v)) start_controlled_stop(a);
         return;
       }
       a.ref = {p, v, a.track_acceleration_rad_s2};
@@ -184,8 +173,9 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
   }
 }
 
-bool HeadController::start_saccade(int axis, float target_rad) {
-  Axis& a = axes_[axis];
+bool HeadController::start_saccade(int axis, float target_rad) { return start_saccade(axes_[axis], target_rad); }
+
+bool HeadController::start_saccade(Axis& a, float target_rad) {
   if (!a.config.soft.contains(target_rad)) return false;
   TrapezoidalTrajectory plan;
   if (!plan.plan(a.ref.position_rad, a.ref.velocity_rad_s, target_rad, a.config.motion)) return false;
@@ -195,6 +185,16 @@ bool HeadController::start_saccade(int axis, float target_rad) {
   a.trajectory_time_s = 0;
   a.state = AxisState::moving;
   a.pursuit_pending = false;
+  return true;
+}
+
+bool HeadController::start_catch_up(Axis& a, float target_now_rad, float velocity_rad_s) {
+  // A saccade to where the target will be when it lands (clamped to the limits), then
+  // tracking again.
+  const float lead = time_optimal_duration(abs_f(target_now_rad - a.ref.position_rad), a.config.motion);
+  const float aim = clamp(target_now_rad + velocity_rad_s * lead, a.config.soft.min_rad, a.config.soft.max_rad);
+  if (!start_saccade(a, aim)) return false;
+  a.pursuit_pending = true;
   return true;
 }
 
@@ -357,12 +357,7 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
     if (abs_f(now_target - a.ref.position_rad) <= config_.pursuit_capture_rad) {
       a.state = AxisState::tracking;
     } else {
-      // Catch up: a saccade to where the target will be when it lands, then track.
-      const float lead = time_optimal_duration(abs_f(now_target - a.ref.position_rad), a.config.motion);
-      const float aim = clamp(now_target + v * lead, a.config.soft.min_rad, a.config.soft.max_rad);
-      if (start_saccade(i, aim)) {
-        a.pursuit_pending = true;
-      } else {
+      if (!start_catch_up(a, now_target, v)) {
         report(FaultCode::target_rejected, i, t.angle[i]);
       }
     }

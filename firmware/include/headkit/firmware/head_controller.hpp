@@ -85,6 +85,8 @@ class HeadController {
   float joint_rad(const Axis& a, int32_t counts) const;
   bool enabled(const Axis& a) const;
   bool start_saccade(int axis, float target_rad);
+  bool start_saccade(Axis& a, float target_rad);
+  bool start_catch_up(Axis& a, float target_now_rad, float velocity_rad_s);
   void start_controlled_stop(Axis& a);
   void update_reference(Axis& a, uint32_t now_us);
   void check_axis_faults(int axis);
