@@ -4,23 +4,20 @@
 #include <cmath>
 #include <sstream>
 
+#include "headkit/protocol/units.hpp"
 #include "headkit/shared/head_fixed.hpp"
 
 namespace headkit::device {
 
 using namespace protocol;
 
-int32_t steps_of_deg(double deg) {
-  const double steps = std::round(deg / 360.0 * 4294967296.0);
-  return static_cast<int32_t>(std::fmax(-2147483648.0, std::fmin(2147483647.0, steps)));
-}
-double deg_of_steps(int32_t steps) { return static_cast<double>(steps) * 360.0 / 4294967296.0; }
+int32_t steps_of_deg(double deg) { return protocol::steps_of_deg(deg); }
+double deg_of_steps(int32_t steps) { return protocol::deg_of_steps(steps); }
 
 namespace {
 // Telemetry units: following error 2^-20 turn, velocity 2^-12 turn/s.
 double deg_of_following_error(int16_t e) { return e * 360.0 / 1048576.0; }
 double dps_of_velocity(int16_t v) { return v * 360.0 / 4096.0; }
-int32_t steps_per_ms_of_dps(double dps) { return static_cast<int32_t>(std::round(dps / 360.0 * 4294967296.0 / 1000.0)); }
 }  // namespace
 
 std::unique_ptr<HeadClient> HeadClient::open(const std::string& port, uint16_t telemetry_hz,
@@ -105,11 +102,7 @@ void HeadClient::move_to(const AxisAngles_deg& target) {
   check_target(target);
   AxisTargets t;
   for (int a = 0; a < kHeadAxes; ++a) t.angle[a] = steps_of_deg(target[a]);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    target_deg_ = target;
-    target_sent_host_us_ = static_cast<double>(session_->host_time_us());
-  }
+  remember_target(target);
   session_->send_setpoint(t);
 }
 
@@ -165,6 +158,13 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
   }
 }
 
+void HeadClient::remember_target(const AxisAngles_deg& target) {
+  // What wait_settled() waits for, and the moment before which telemetry cannot show it.
+  std::lock_guard<std::mutex> lock(mutex_);
+  target_deg_ = target;
+  target_sent_host_us_ = static_cast<double>(session_->host_time_us());
+}
+
 AxisAngles_deg HeadClient::look(Eye eye, double x_px, double y_px) {
   if (!std::isfinite(x_px) || !std::isfinite(y_px) || std::fabs(x_px) > 30000 || std::fabs(y_px) > 30000) {
     throw InvalidArgument("pixel (" + std::to_string(x_px) + ", " + std::to_string(y_px) + ") is not a pixel");
@@ -183,11 +183,7 @@ AxisAngles_deg HeadClient::look(Eye eye, double x_px, double y_px) {
   f.eye = eye == Eye::left ? 0 : 1;
   f.pixel_x = pixel.x.raw;
   f.pixel_y = pixel.y.raw;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    target_deg_ = target;
-    target_sent_host_us_ = static_cast<double>(session_->host_time_us());
-  }
+  remember_target(target);
   session_->send_setpoint(f);
   return target;
 }

@@ -96,6 +96,7 @@ class HeadClient {
 
  private:
   void check_target(const AxisAngles_deg& target) const;
+  void remember_target(const AxisAngles_deg& target);
   HeadStatus status_of(const TelemetrySample& s) const;
 
   std::unique_ptr<Session> session_;
