@@ -89,6 +89,10 @@ Json move_json(const device::MoveResult& r) {
   return doc;
 }
 
+std::string move_text(const device::MoveResult& r) {
+  return status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms";
+}
+
 }  // namespace
 
 void fixate_with_head(const Context& ctx, const std::array<double, 3>& p) {
@@ -109,7 +113,7 @@ void fixate_with_head(const Context& ctx, const std::array<double, 3>& p) {
   Json doc = move_json(r);
   doc["target_deg"] = {rad_to_deg(aim.alt_rad), rad_to_deg(aim.az_left_rad), rad_to_deg(aim.az_right_rad)};
   doc["reprojection_px"] = {{"left", left_px}, {"right", right_px}};
-  ctx.emit(doc, status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms; the point is " +
+  ctx.emit(doc, move_text(r) + "; the point is " +
                     fixed(left_px, 3) + " px (left) and " + fixed(right_px, 3) + " px (right) from the centres\n");
 }
 
@@ -147,7 +151,7 @@ void add_device_commands(CLI::App& app, Context& ctx) {
         return;
       }
       const device::MoveResult r = head->wait_settled(args->tolerance_deg, std::chrono::milliseconds(args->timeout_ms));
-      ctx.emit(move_json(r), status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms\n");
+      ctx.emit(move_json(r), move_text(r) + "\n");
     });
   }
   {
@@ -223,7 +227,7 @@ void add_device_commands(CLI::App& app, Context& ctx) {
       const device::MoveResult r = head->wait_settled(0.05);
       Json doc = move_json(r);
       doc["target_deg"] = target;
-      ctx.emit(doc, status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms\n");
+      ctx.emit(doc, move_text(r) + "\n");
     });
   }
   {
