@@ -15,6 +15,7 @@
 
 #include "device_process.hpp"
 #include "headkit/device/head_client.hpp"
+#include "headkit/protocol/units.hpp"
 
 namespace headkit::device {
 namespace {
@@ -103,8 +104,8 @@ TEST_P(HeadDevice, LinkLostMidSaccadeStopsTheHeadUnderControl) {
     head->enable();
     protocol::SetTrajectory slow;  // 30 deg at 40 deg/s: most of a second
     slow.axis = 2;
-    slow.max_velocity = static_cast<int32_t>(40.0 / 360.0 * 4294967296.0 / 1000.0);
-    slow.max_acceleration = static_cast<int32_t>(2000.0 / 360.0 * 4294967296.0 / 1e6);
+    slow.max_velocity = protocol::steps_per_ms_of_dps(40.0);
+    slow.max_acceleration = protocol::steps_per_ms2_of_dps2(2000.0);
     head->session().command(slow);
     head->move_to({0, 0, 30});
     std::this_thread::sleep_for(150ms);

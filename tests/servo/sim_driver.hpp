@@ -10,13 +10,13 @@
 #include "headkit/protocol/frame.hpp"
 #include "headkit/protocol/messages.hpp"
 #include "headkit/protocol/reliability.hpp"
+#include "headkit/protocol/units.hpp"
 #include "headkit/sim/simulated_head.hpp"
 
 namespace headkit::servo_test {
 
 using namespace protocol;
 
-inline int32_t steps_of_deg(double deg) { return static_cast<int32_t>(deg / 360.0 * 4294967296.0); }
 inline double deg_of_rad(double rad) { return rad * 180.0 / 3.14159265358979323846; }
 
 class SimDriver {

@@ -90,7 +90,7 @@ double pursuit_rms_deg(int axis, double peak_dps, double frequency_hz) {
     s.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
     s.apply_at_us = d.head.now_us();
     s.angle[axis] = steps_of_deg(amplitude * std::sin(w * t));
-    s.velocity[axis] = static_cast<int32_t>(peak_dps * std::cos(w * t) / 360.0 * 4294967296.0 / 1000.0);
+    s.velocity[axis] = protocol::steps_per_ms_of_dps(peak_dps * std::cos(w * t));
     d.setpoint(s);
     for (int k = 0; k < 10; ++k) {
       d.head.step();

@@ -34,8 +34,8 @@ TEST(Supervisor, LinkLostMidSaccadeStopsUnderControlWithinTheWatchdogTime) {
   // A slow saccade (60 deg/s) so the link can die in the middle of it.
   SetTrajectory slow;
   slow.axis = 1;
-  slow.max_velocity = static_cast<int32_t>(60.0 / 360.0 * 4294967296.0 / 1000.0);
-  slow.max_acceleration = static_cast<int32_t>(2000.0 / 360.0 * 4294967296.0 / 1e6);
+  slow.max_velocity = protocol::steps_per_ms_of_dps(60.0);
+  slow.max_acceleration = protocol::steps_per_ms2_of_dps2(2000.0);
   ASSERT_TRUE(d.command(slow));
   d.saccade(0, 30, 0);  // the host's last frame
   const double sent_s = d.head.time_s();
@@ -81,8 +81,8 @@ TEST(Supervisor, ATargetBeyondASoftLimitIsRefusedAndNeverDriven) {
   narrow.axis = 2;
   narrow.min_angle = steps_of_deg(-5);
   narrow.max_angle = steps_of_deg(5);
-  narrow.max_velocity = static_cast<int32_t>(300.0 / 360.0 * 4294967296.0 / 1000.0);
-  narrow.max_acceleration = static_cast<int32_t>(10000.0 / 360.0 * 4294967296.0 / 1e6);
+  narrow.max_velocity = protocol::steps_per_ms_of_dps(300.0);
+  narrow.max_acceleration = protocol::steps_per_ms2_of_dps2(10000.0);
   ASSERT_TRUE(d.command(narrow));
   d.saccade(0, 10, 6);
   d.run_ms(100);

@@ -11,6 +11,7 @@ add_executable(headkit_host_tests
   test_protocol_framing.cpp
   test_protocol_link.cpp
   test_protocol_messages.cpp
+  test_protocol_units.cpp
   test_puma.cpp
   test_rigid.cpp
   test_robot_state.cpp
