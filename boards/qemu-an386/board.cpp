@@ -17,6 +17,18 @@ struct SysTick {
 };
 SysTick& systick() { return *reinterpret_cast<SysTick*>(0xE000E010u); }
 
+// The FPGA block's free-running COUNTER: with PRESCALE 0 it counts at the 25 MHz system
+// clock, and QEMU computes it from its virtual clock on every read. Counting SysTick wraps
+// instead lost whole periods whenever the emulator ran a wrap late and merged it with the
+// next one (a busy UART did that): the board clock then fell behind real time by up to a
+// fifth, and time-stamped setpoints landed ever later.
+struct FpgaIo {
+  volatile uint32_t led0, dbgctrl, button, reserved, clk1hz, clk100hz, counter, prescale, pscntr;
+};
+FpgaIo& fpgaio() { return *reinterpret_cast<FpgaIo*>(0x40028000u); }
+uint32_t g_counter_last = 0;
+uint64_t g_counter_high = 0;
+
 volatile uint32_t g_systick_wraps = 0;
 uint32_t g_systick_reload = 0x00FFFFFFu;
 
@@ -70,6 +82,7 @@ void uart_write_hex(uint64_t v, int digits) {
 }
 
 void ticks_start() {
+  fpgaio().prescale = 0;
   g_systick_wraps = 0;
   g_systick_reload = 0x00FFFFFFu;
   systick().rvr = 0x00FFFFFFu;
@@ -82,16 +95,16 @@ void ticks_start() {
 }
 
 uint64_t ticks_now() {
-  // Re-read if a wrap landed between the two reads.
-  uint32_t wraps, count;
-  do {
-    wraps = g_systick_wraps;
-    count = systick().cvr;
-  } while (wraps != g_systick_wraps);
-  return uint64_t{wraps} * (uint64_t{g_systick_reload} + 1) + (g_systick_reload - count);
+  // Extended to 64 bits here; called at least every millisecond, far inside the
+  // counter's 171 s wrap. Called from the main loop only (never from an interrupt).
+  const uint32_t count = fpgaio().counter;
+  if (count < g_counter_last) g_counter_high += uint64_t{1} << 32;
+  g_counter_last = count;
+  return g_counter_high | count;
 }
 
 void periodic_start(uint32_t hz) {
+  fpgaio().prescale = 0;
   g_systick_wraps = 0;
   g_systick_reload = kSysTickHz / hz - 1;
   systick().rvr = g_systick_reload;

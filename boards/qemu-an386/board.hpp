@@ -12,15 +12,16 @@ void uart_write(const char* s);
 void uart_write_dec(int64_t v);
 void uart_write_hex(uint64_t v, int digits);
 
-// SysTick on the processor clock (25 MHz), counting wraps in its interrupt. Under
-// `-icount shift=0` one instruction is one virtual ns, so a tick is 40 instructions.
+// The board's 25 MHz clock (the FPGA block's COUNTER, extended to 64 bits; SysTick runs
+// too, for wake-ups). Under `-icount shift=0` one instruction is one virtual ns, so a tick
+// is 40 instructions.
 void ticks_start();
 uint64_t ticks_now();
 inline constexpr uint32_t kInstructionsPerTick = 40;
 inline constexpr uint32_t kSysTickHz = 25000000;
 
-// SysTick as a periodic interrupt at `hz` instead: periods() counts them; ticks_now() stays
-// valid (40 ns ticks).
+// SysTick as a periodic interrupt at `hz` instead: periods() counts them (and may miss
+// some when the emulator is late; ticks_now() never does).
 void periodic_start(uint32_t hz);
 uint32_t periods();
 
