@@ -5,6 +5,7 @@ add_library(headkit_host
   src/camera.cpp
   src/device/clock_sync.cpp
   src/device/session.cpp
+  src/device/gaze_hold.cpp
   src/device/head_client.cpp
   src/device/transport_serialport.cpp
   src/device/transport_termios.cpp

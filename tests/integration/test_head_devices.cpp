@@ -13,43 +13,14 @@
 #include <random>
 #include <thread>
 
-#include "device_process.hpp"
+#include "head_device_fixture.hpp"
 #include "headkit/device/head_client.hpp"
 #include "headkit/protocol/units.hpp"
 
 namespace headkit::device {
 namespace {
 
-using cli::DeviceProcess;
 using namespace std::chrono_literals;
-
-// The build's paths, unless the environment names others.
-const bool g_defaults = [] {
-  setenv("HEADKIT_SIM", HEADKIT_SIM_DEFAULT, 0);
-  setenv("HEADKIT_QEMU_HEAD", HEADKIT_QEMU_HEAD_DEFAULT, 0);
-  setenv("HEADKIT_QEMU_IMAGE", HEADKIT_QEMU_IMAGE_DEFAULT, 0);
-  return true;
-}();
-
-bool qemu_image_present() {
-  const char* image = std::getenv("HEADKIT_QEMU_IMAGE");
-  return image != nullptr && access(image, R_OK) == 0;
-}
-
-class HeadDevice : public testing::TestWithParam<DeviceProcess::Kind> {
- protected:
-  void SetUp() override {
-    if (GetParam() == DeviceProcess::Kind::qemu && !(qemu_image_present() && DeviceProcess::available(GetParam()))) {
-      if (std::getenv("HEADKIT_REQUIRE_QEMU")) FAIL() << "HEADKIT_REQUIRE_QEMU is set but the QEMU image cannot run";
-      GTEST_SKIP() << "no QEMU image (set HEADKIT_QEMU_IMAGE, build it with the arm preset)";
-    }
-    device_ = std::make_unique<DeviceProcess>(GetParam());
-  }
-  std::unique_ptr<HeadClient> connect(const SessionOptions& options = {}) {
-    return HeadClient::open(device_->port(), 1000, options);
-  }
-  std::unique_ptr<DeviceProcess> device_;
-};
 
 TEST_P(HeadDevice, IdentifiesItselfWithTheSameSchemaAndThreeAxes) {
   auto head = connect();
@@ -167,9 +138,7 @@ TEST_P(HeadDevice, AHostOfAnotherSchemaCannotEnableTheMotors) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SimAndQemu, HeadDevice, testing::Values(DeviceProcess::Kind::sim, DeviceProcess::Kind::qemu),
-                         [](const testing::TestParamInfo<DeviceProcess::Kind>& p) {
-                           return p.param == DeviceProcess::Kind::sim ? "sim" : "qemu";
-                         });
+                         device_name);
 
 TEST(HeadSim, AStuckEncoderFaultsAndTheMotorsGoOff) {
   DeviceProcess sim(DeviceProcess::Kind::sim, {"--freeze-encoder", "0", "--after-ms", "0"});

@@ -5,6 +5,7 @@ add_executable(headkit_host_tests
   test_clock_sync.cpp
   test_fixed_point_bridge.cpp
   test_fixed_types.cpp
+  test_gaze_hold.cpp
   test_gaze_jacobian.cpp
   test_head_geometry.cpp
   test_protocol_endpoint.cpp

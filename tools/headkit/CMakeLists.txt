@@ -10,10 +10,17 @@ target_include_directories(headkit_device_process PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(headkit_device_process PUBLIC headkit::host)
 headkit_strict(headkit_device_process)
 
+# The main job's vision session (fixations, gaze held while the arm sways, stereo): the
+# CLI's `session` and the tests that hold it to its figures share it.
+add_library(headkit_vision_session STATIC vision_session.cpp)
+target_include_directories(headkit_vision_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(headkit_vision_session PUBLIC headkit::host)
+headkit_strict(headkit_vision_session)
+
 add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp
-               commands_device.cpp commands_stream.cpp command_flash.cpp servo_bench.cpp)
+               commands_device.cpp commands_stream.cpp command_flash.cpp command_session.cpp servo_bench.cpp)
 set_target_properties(headkit_cli PROPERTIES OUTPUT_NAME headkit)
 # The servo bench compares with the plant model's own time-optimal bound (boards/plant).
-target_link_libraries(headkit_cli PRIVATE headkit::host headkit_device_process headkit_plant CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(headkit_cli PRIVATE headkit::host headkit_device_process headkit_vision_session headkit_plant CLI11::CLI11 nlohmann_json::nlohmann_json)
 headkit_strict(headkit_cli)
 install(TARGETS headkit_cli RUNTIME DESTINATION bin)

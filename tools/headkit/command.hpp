@@ -35,8 +35,11 @@ void add_demo_command(CLI::App& app, Context& ctx);
 void add_device_commands(CLI::App& app, Context& ctx);
 void add_stream_commands(CLI::App& app, Context& ctx);
 void add_flash_command(CLI::App& app, Context& ctx);
+void add_session_command(CLI::App& app, Context& ctx);
 // The head named by --port, or the one --sim / --qemu started (once per process).
 std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz);
+// What connect_head() talks to, in words (the simulator started, or the port).
+std::string connected_head_description(const Context& ctx);
 // `fixate` with a head (--port, --sim, --qemu): aim, move, wait, report each eye's error.
 void fixate_with_head(const Context& ctx, const std::array<double, 3>& flange_point_mm);
 

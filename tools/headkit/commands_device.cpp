@@ -70,6 +70,11 @@ std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t te
   return device::HeadClient::open(port, telemetry_hz);
 }
 
+std::string connected_head_description(const Context& ctx) {
+  const auto& device = started_device();
+  return device ? device->description() : "the head on " + ctx.port;
+}
+
 namespace {
 
 std::unique_ptr<device::HeadClient> connect(const Context& ctx, uint16_t telemetry_hz) {

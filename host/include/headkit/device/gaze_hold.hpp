@@ -1,0 +1,72 @@
+// Holding the gaze on a LAB point while the arm moves the head: the host computes, for
+// each stream instant, the angles that fixate the point from where FLANGE is and the
+// gaze-Jacobian rates that keep it fixated as FLANGE moves (gaze_jacobian.hpp), and
+// streams both as pursuit targets; the firmware follows the rates between updates, so
+// the eyes turn smoothly rather than in steps of one update each.
+//
+// Also here: how far the point drifted from each image centre, from recorded telemetry,
+// and a ready-made FLANGE motion for trying it on a simulated arm.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "headkit/camera.hpp"
+#include "headkit/device/head_client.hpp"
+#include "headkit/gaze_jacobian.hpp"
+#include "headkit/head_geometry.hpp"
+
+namespace headkit::device {
+
+// FLANGE in LAB and its twist (origin velocity, angular velocity, both in LAB).
+struct FlangeState {
+  Pose<Lab, Flange> pose;
+  FlangeTwist twist;
+};
+// Where FLANGE is t_s seconds after the motion starts.
+using FlangeMotion = std::function<FlangeState(double t_s)>;
+
+// FLANGE swaying from rest and back: along `direction` (LAB) and turning about `axis`
+// (LAB, through the FLANGE origin), both on the profile -cos(2 pi f t) / 2, so it starts
+// and ends at rest and reaches the peak speeds mid-swing. Centred on `centre`.
+struct SwayMotion {
+  Pose<Lab, Flange> centre;
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  double peak_speed_mm_s = 500;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double peak_rate_rad_s = 1.7453292519943295;  // 100 deg/s
+  double frequency_hz = 1;
+
+  FlangeState at(double t_s) const;
+  FlangeMotion motion() const {
+    return [m = *this](double t) { return m.at(t); };
+  }
+};
+
+struct GazeHoldOptions {
+  double stream_hz = 200;     // a camera's frame rate; QEMU's UART takes no more than this
+  bool feed_forward = true;   // stream the gaze-Jacobian rates, else positions only
+  double tail_s = 0.2;        // keep streaming the final target this long after the motion
+};
+
+// Saccades to the point from where the motion starts, waits for it to settle, then
+// streams targets while FLANGE follows `motion` for duration_s. Returns the host time
+// (us) of t = 0. Throws Unreachable if the point leaves the head's reach, InvalidArgument
+// if an angle would pass a soft limit (nothing past it is sent).
+double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab>& target, const FlangeMotion& motion,
+                 double duration_s, const GazeHoldOptions& options = {});
+
+// How far the point lay from each image centre in each telemetry frame of the motion.
+struct GazeError {
+  std::vector<double> time_s, left_px, right_px;
+  double worst_left_px() const;
+  double worst_right_px() const;
+  double rms_left_px() const;
+  double rms_right_px() const;
+  double worst_px() const;  // either eye
+};
+GazeError gaze_error(const std::vector<TelemetrySample>& samples, const HeadGeometry& geometry,
+                     const Intrinsics& camera, const Point<Lab>& target, const FlangeMotion& motion,
+                     double start_host_us, double duration_s);
+
+}  // namespace headkit::device

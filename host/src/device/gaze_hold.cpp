@@ -1,0 +1,108 @@
+#include "headkit/device/gaze_hold.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "headkit/aiming.hpp"
+#include "headkit/angles.hpp"
+#include "headkit/error.hpp"
+
+namespace headkit::device {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+AxisAngles_deg degrees_of(const HeadAngles& a) {
+  return {rad_to_deg(a.alt_rad), rad_to_deg(a.az_left_rad), rad_to_deg(a.az_right_rad)};
+}
+
+double worst(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+double rms(const std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  double sum = 0;
+  for (double x : v) sum += x * x;
+  return std::sqrt(sum / static_cast<double>(v.size()));
+}
+
+}  // namespace
+
+FlangeState SwayMotion::at(double t_s) const {
+  if (!std::isfinite(t_s)) throw InvalidArgument("SwayMotion: the time is not finite");
+  if (!(frequency_hz > 0) || !(direction.norm() > 0) || !(axis.norm() > 0)) {
+    throw InvalidArgument("SwayMotion: frequency, direction and axis must be positive / non-zero");
+  }
+  const double w = 2 * kPi * frequency_hz;
+  // Offset s in [-1/2, 1/2] of the excursion; ds/dt peaks at pi f.
+  const double s = -0.5 * std::cos(w * t_s), ds = 0.5 * w * std::sin(w * t_s);
+  const double excursion_mm = peak_speed_mm_s / (kPi * frequency_hz);
+  const double excursion_rad = peak_rate_rad_s / (kPi * frequency_hz);
+  const Eigen::Vector3d d = direction.normalized(), u = axis.normalized();
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(excursion_rad * s, u).toRotationMatrix();
+  FlangeState state;
+  state.pose = Pose<Lab, Flange>(
+      RigidTransform(turn * centre.rotation(), centre.translation() + d * (excursion_mm * s)));
+  state.twist.linear_mm_s = d * (excursion_mm * ds);
+  state.twist.angular_rad_s = u * (excursion_rad * ds);
+  return state;
+}
+
+double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab>& target, const FlangeMotion& motion,
+                 double duration_s, const GazeHoldOptions& options) {
+  if (!(duration_s > 0) || !(options.stream_hz > 0) || options.stream_hz > 2000 || !(options.tail_s >= 0)) {
+    throw InvalidArgument("hold_gaze: duration and tail must be positive and the stream rate in (0, 2000] Hz");
+  }
+  const auto aim_at = [&](double t_s) { return fixate(geometry, motion(t_s).pose.inverse() * target); };
+  head.move_to(degrees_of(aim_at(0)));
+  head.wait_settled(0.02);
+
+  const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / options.stream_hz));
+  const double start_us = static_cast<double>(head.session().host_time_us()) + 20000.0;
+  auto next = std::chrono::steady_clock::now();
+  for (;;) {
+    const double now_us = static_cast<double>(head.session().host_time_us());
+    const double t_s = std::clamp((now_us - start_us) * 1e-6, 0.0, duration_s);
+    if (now_us > start_us + (duration_s + options.tail_s) * 1e6) break;
+    const FlangeState flange = motion(t_s);
+    const HeadAngles angles = fixate(geometry, flange.pose.inverse() * target);
+    AxisAngles_deg rates_dps{0, 0, 0};
+    if (options.feed_forward && t_s > 0 && t_s < duration_s) {
+      const HeadRates r = gaze_holding_rates(geometry, flange.pose, target, flange.twist);
+      rates_dps = {rad_to_deg(r.alt_rad_s), rad_to_deg(r.az_left_rad_s), rad_to_deg(r.az_right_rad_s)};
+    }
+    // Stamped with the instant it holds for: the firmware extrapolates from there along
+    // the rates, so the link's latency and jitter drop out.
+    head.track(degrees_of(angles), rates_dps, start_us + t_s * 1e6);
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  return start_us;
+}
+
+GazeError gaze_error(const std::vector<TelemetrySample>& samples, const HeadGeometry& geometry,
+                     const Intrinsics& camera, const Point<Lab>& target, const FlangeMotion& motion,
+                     double start_host_us, double duration_s) {
+  GazeError e;
+  const Pixel centre(camera.centre_x_px, camera.centre_y_px);
+  for (const TelemetrySample& s : samples) {
+    const double t_s = (s.host_time_us - start_host_us) * 1e-6;
+    if (t_s < 0 || t_s > duration_s) continue;
+    const HeadAngles reached{deg_to_rad(deg_of_steps(s.telemetry.position[0])),
+                             deg_to_rad(deg_of_steps(s.telemetry.position[1])),
+                             deg_to_rad(deg_of_steps(s.telemetry.position[2]))};
+    const Pose<Lab, Flange> flange = motion(t_s).pose;
+    e.time_s.push_back(t_s);
+    e.left_px.push_back((project(camera, flange * cam_pos<Eye::left>(geometry, reached), target) - centre).norm());
+    e.right_px.push_back((project(camera, flange * cam_pos<Eye::right>(geometry, reached), target) - centre).norm());
+  }
+  return e;
+}
+
+double GazeError::worst_left_px() const { return worst(left_px); }
+double GazeError::worst_right_px() const { return worst(right_px); }
+double GazeError::rms_left_px() const { return rms(left_px); }
+double GazeError::rms_right_px() const { return rms(right_px); }
+double GazeError::worst_px() const { return std::max(worst_left_px(), worst_right_px()); }
+
+}  // namespace headkit::device

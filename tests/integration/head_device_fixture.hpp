@@ -1,0 +1,50 @@
+// The device integration tests' fixture: each test gets a fresh headkit-sim or QEMU head
+// (the QEMU half skipped when its image is absent, failed when HEADKIT_REQUIRE_QEMU is set).
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <memory>
+
+#include "device_process.hpp"
+#include "headkit/device/head_client.hpp"
+
+namespace headkit::device {
+
+using cli::DeviceProcess;
+
+// The build's paths, unless the environment names others.
+inline const bool g_defaults = [] {
+  setenv("HEADKIT_SIM", HEADKIT_SIM_DEFAULT, 0);
+  setenv("HEADKIT_QEMU_HEAD", HEADKIT_QEMU_HEAD_DEFAULT, 0);
+  setenv("HEADKIT_QEMU_IMAGE", HEADKIT_QEMU_IMAGE_DEFAULT, 0);
+  return true;
+}();
+
+inline bool qemu_image_present() {
+  const char* image = std::getenv("HEADKIT_QEMU_IMAGE");
+  return image != nullptr && access(image, R_OK) == 0;
+}
+
+class HeadDevice : public testing::TestWithParam<DeviceProcess::Kind> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == DeviceProcess::Kind::qemu && !(qemu_image_present() && DeviceProcess::available(GetParam()))) {
+      if (std::getenv("HEADKIT_REQUIRE_QEMU")) FAIL() << "HEADKIT_REQUIRE_QEMU is set but the QEMU image cannot run";
+      GTEST_SKIP() << "no QEMU image (set HEADKIT_QEMU_IMAGE, build it with the arm preset)";
+    }
+    device_ = std::make_unique<DeviceProcess>(GetParam());
+  }
+  std::unique_ptr<HeadClient> connect(const SessionOptions& options = {}) {
+    return HeadClient::open(device_->port(), 1000, options);
+  }
+  std::unique_ptr<DeviceProcess> device_;
+};
+
+inline std::string device_name(const testing::TestParamInfo<DeviceProcess::Kind>& p) {
+  return p.param == DeviceProcess::Kind::sim ? "sim" : "qemu";
+}
+
+}  // namespace headkit::device

@@ -1,0 +1,126 @@
+#include "vision_session.hpp"
+
+#include <cmath>
+
+#include "headkit/aiming.hpp"
+#include "headkit/angles.hpp"
+#include "headkit/error.hpp"
+
+namespace headkit::cli {
+namespace {
+
+device::AxisAngles_deg degrees_of(const HeadAngles& a) {
+  return {rad_to_deg(a.alt_rad), rad_to_deg(a.az_left_rad), rad_to_deg(a.az_right_rad)};
+}
+HeadAngles radians_of(const device::AxisAngles_deg& d) {
+  return {deg_to_rad(d[0]), deg_to_rad(d[1]), deg_to_rad(d[2])};
+}
+
+Pixel detected(const Pixel& p, double resolution_px) {
+  return Pixel(std::round(p.x() / resolution_px) * resolution_px, std::round(p.y() / resolution_px) * resolution_px);
+}
+
+// Where the point lands in each eye at the angles the head reached, and the point
+// triangulated back from those (detector-rounded) pixels.
+FixationFigure measure(const HeadGeometry& geometry, const Pose<Lab, Flange>& flange, const Eigen::Vector3d& lab,
+                       const device::AxisAngles_deg& reached_deg, double resolution_px) {
+  const Intrinsics camera;
+  const Point<Lab> target(lab);
+  const HeadAngles reached = radians_of(reached_deg);
+  const Pixel centre(camera.centre_x_px, camera.centre_y_px);
+  const Pixel left = project(camera, flange * cam_pos<Eye::left>(geometry, reached), target);
+  const Pixel right = project(camera, flange * cam_pos<Eye::right>(geometry, reached), target);
+  const StereoRig rig(geometry, reached, camera, camera);
+  StereoOptions stereo;
+  stereo.pixel_sigma_px = resolution_px / std::sqrt(12.0);  // rounding noise
+  const Triangulated<Lab> s = expressed_in(
+      flange, rig.triangulate(StereoMethod::optimal, detected(left, resolution_px), detected(right, resolution_px), stereo));
+  FixationFigure f{};
+  f.target_lab_mm = lab;
+  f.reached_deg = reached_deg;
+  f.left_px = (left - centre).norm();
+  f.right_px = (right - centre).norm();
+  f.triangulated_lab_mm = s.point.vector();
+  f.triangulation_error_mm = (s.point - target).norm();
+  // Depth: along the cyclopean gaze, from the flange's view of the point.
+  const Eigen::Vector3d gaze = (target.vector() - flange.origin().vector()).normalized();
+  f.depth_sd_mm = std::sqrt(gaze.dot(s.covariance_mm2 * gaze));
+  return f;
+}
+
+device::AxisAngles_deg positions_of(const device::HeadStatus& st) {
+  return {st.axes[0].position_deg, st.axes[1].position_deg, st.axes[2].position_deg};
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> VisionSessionOptions::default_targets() {
+  // LAB points ahead of the head at INIT (it looks down LAB +Y): near, far, left, right,
+  // up and down, so every axis saccades both ways.
+  return {{650, 1500, 975}, {400, 900, 800}, {900, 1200, 1150}, {650, 700, 760}, {900, 4000, 1200},
+          {450, 2000, 1100}};
+}
+
+device::SwayMotion VisionSessionOptions::default_sway() {
+  device::SwayMotion m;
+  m.centre = RobotConfig().flange_in_lab();  // INIT
+  m.direction = Eigen::Vector3d(1, 0.3, 0.5).normalized();
+  m.peak_speed_mm_s = 500;
+  m.axis = Eigen::Vector3d(0.6, 0, 0.8).normalized();
+  m.peak_rate_rad_s = deg_to_rad(100);
+  m.frequency_hz = 1;
+  return m;
+}
+
+VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSessionOptions& options) {
+  const RobotConfig robot;  // the simulated PUMA at INIT
+  const HeadGeometry& geometry = robot.head().geometry();
+  VisionSessionReport report{};
+  report.location = robot.location();
+  head.enable();
+
+  for (const Eigen::Vector3d& lab : options.targets_lab_mm) {
+    const HeadAngles aim = fixate(geometry, robot.lab_in_flange() * Point<Lab>(lab));
+    head.move_to(degrees_of(aim));
+    const device::MoveResult r = head.wait_settled(0.05);
+    FixationFigure f = measure(geometry, robot.flange_in_lab(), lab, positions_of(r.final), options.detector_resolution_px);
+    f.target_deg = degrees_of(aim);
+    f.settle_ms = r.settle_ms;
+    report.fixations.push_back(f);
+  }
+
+  // The sway's own peak speeds, sampled, so the report shows what the head was put to.
+  for (double t = 0; t <= options.sway_seconds; t += 0.001) {
+    const auto s = options.sway.at(t);
+    report.peak_flange_speed_mm_s = std::max(report.peak_flange_speed_mm_s, s.twist.linear_mm_s.norm());
+    report.peak_flange_rate_dps = std::max(report.peak_flange_rate_dps, rad_to_deg(s.twist.angular_rad_s.norm()));
+  }
+  report.held_target_lab_mm = options.held_target_lab_mm;
+  const Point<Lab> held(options.held_target_lab_mm);
+  const device::FlangeMotion motion = options.sway.motion();
+  for (bool feed_forward : {true, false}) {
+    device::GazeHoldOptions hold;
+    hold.stream_hz = options.stream_hz;
+    hold.feed_forward = feed_forward;
+    head.start_recording();
+    const double start_us = device::hold_gaze(head, geometry, held, motion, options.sway_seconds, hold);
+    const auto samples = head.stop_recording();
+    const device::GazeError e =
+        device::gaze_error(samples, geometry, Intrinsics(), held, motion, start_us, options.sway_seconds);
+    if (e.left_px.empty()) throw device::DeviceTimeout("no telemetry arrived while the arm moved");
+    report.holds.push_back({feed_forward, e.worst_left_px(), e.worst_right_px(), e.rms_left_px(), e.rms_right_px(),
+                            static_cast<int>(e.left_px.size())});
+  }
+  // Where the sway ended, at rest: the head holds the point; triangulate it from there.
+  const Pose<Lab, Flange> end = options.sway.at(options.sway_seconds).pose;
+  const HeadAngles aim = fixate(geometry, end.inverse() * held);
+  head.move_to(degrees_of(aim));
+  const device::MoveResult settled = head.wait_settled(0.05);
+  report.after_hold =
+      measure(geometry, end, options.held_target_lab_mm, positions_of(settled.final), options.detector_resolution_px);
+  report.after_hold.target_deg = degrees_of(aim);
+  report.after_hold.settle_ms = settled.settle_ms;
+  return report;
+}
+
+}  // namespace headkit::cli

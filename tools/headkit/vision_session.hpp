@@ -1,0 +1,55 @@
+// The main job: a vision-style session on a head (real, simulated or the QEMU image).
+// 1. Fixate a sequence of LAB points from the robot's location: each saccade's settle
+//    time and where the point then lands in each eye (px from the centre).
+// 2. Hold fixation on a point while the (simulated) PUMA sways FLANGE at up to 100 deg/s
+//    and 500 mm/s, with and without the gaze-Jacobian rates streamed as feed-forward:
+//    worst and RMS pixel error in each eye.
+// 3. Triangulate each fixated point back from where it lands in the two images (as a
+//    sub-pixel detector reports it) and the angles the head reached; compare.
+#pragma once
+
+#include <vector>
+
+#include "headkit/device/gaze_hold.hpp"
+#include "headkit/robot_state.hpp"
+
+namespace headkit::cli {
+
+struct FixationFigure {
+  Eigen::Vector3d target_lab_mm;
+  device::AxisAngles_deg target_deg, reached_deg;
+  double settle_ms, left_px, right_px;
+  Eigen::Vector3d triangulated_lab_mm;
+  double triangulation_error_mm, depth_sd_mm;
+};
+
+struct GazeHoldFigure {
+  bool feed_forward;
+  double worst_left_px, worst_right_px, rms_left_px, rms_right_px;
+  int frames;
+};
+
+struct VisionSessionOptions {
+  std::vector<Eigen::Vector3d> targets_lab_mm = default_targets();
+  Eigen::Vector3d held_target_lab_mm{650, 1500, 975};
+  device::SwayMotion sway = default_sway();
+  double sway_seconds = 2.0;
+  double stream_hz = 200;
+  double detector_resolution_px = 1.0 / 16;  // pixels are reported rounded to this
+
+  static std::vector<Eigen::Vector3d> default_targets();
+  static device::SwayMotion default_sway();  // about INIT, 100 deg/s and 500 mm/s peaks
+};
+
+struct VisionSessionReport {
+  ValLocation location;
+  std::vector<FixationFigure> fixations;
+  Eigen::Vector3d held_target_lab_mm;
+  double peak_flange_speed_mm_s, peak_flange_rate_dps;  // of the sway, sampled
+  std::vector<GazeHoldFigure> holds;                   // with, then without feed-forward
+  FixationFigure after_hold;  // the held point triangulated at the end of the sway
+};
+
+VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSessionOptions& options = {});
+
+}  // namespace headkit::cli
