@@ -244,4 +244,64 @@ TEST(CliDevice, FlashSaysClearlyWhatIsMissing) {
   std::remove(fake.c_str());
 }
 
+TEST(CliDevice, TuneMeasuresTheAxisIdentifiesItAndPlotsIt) {
+  const std::string svg = ::testing::TempDir() + "/headkit_tune_" + std::to_string(getpid()) + ".svg";
+  CliResult r = run("--sim --json tune --axis az-right --apply --output " + svg);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["axis"], "az_right");
+  EXPECT_EQ(j["plot"], svg);
+  // The issue 5 figures for a 10 deg azimuth step, and pursuit well inside 0.05 deg RMS.
+  EXPECT_GT(j["step"]["rise_ms"].get<double>(), 5.0);
+  EXPECT_LT(j["step"]["settle_ms"].get<double>(), 50.0);
+  EXPECT_LT(j["step"]["overshoot_deg"].get<double>(), 0.1);
+  EXPECT_LT(std::fabs(j["step"]["steady_state_error_deg"].get<double>()), 0.05);
+  EXPECT_LT(j["sine"]["rms_error_deg"].get<double>(), 0.05);
+  // The simulator's plant is the nominal drive: the identification must find its inertia.
+  const double ratio = j["identified"]["inertia_kgm2"].get<double>() / j["identified"]["model_inertia_kgm2"].get<double>();
+  EXPECT_NEAR(ratio, 1.0, 0.15);
+  EXPECT_GT(j["identified"]["samples"].get<int>(), 500);
+  // Suggested gains scale with the identified inertia; the position loop with the bandwidth only.
+  EXPECT_NEAR(j["suggested_gains"]["velocity_kp_Nms"].get<double>() / j["nominal_gains"]["velocity_kp_Nms"].get<double>(),
+              ratio, 1e-3);
+  EXPECT_DOUBLE_EQ(j["suggested_gains"]["position_kp_per_s"].get<double>(), 250.0);
+  EXPECT_TRUE(j["applied"].get<bool>());
+  // The plot: an SVG with the five panels' eight lines.
+  const std::string doc = slurp(svg);
+  EXPECT_EQ(doc.rfind("<svg", 0), 0u);
+  size_t lines = 0;
+  for (size_t at = doc.find("<polyline"); at != std::string::npos; at = doc.find("<polyline", at + 1)) ++lines;
+  EXPECT_GE(lines, 8u);
+  EXPECT_NE(doc.find("step: effort"), std::string::npos);
+  std::remove(svg.c_str());
+
+  r = run("--sim tune --axis pan");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--axis must be alt, az-left or az-right, not 'pan'"), std::string::npos) << r.err;
+  r = run("--sim tune --axis alt --step 60");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--step"), std::string::npos) << r.err;
+}
+
+TEST(CliDevice, SessionPrintsFixationsGazeHoldAndStereo) {
+  const CliResult r = run("--sim --json session --sway-seconds 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["device"], "headkit-sim");
+  ASSERT_EQ(j["fixations"].size(), 6u);
+  for (const auto& f : j["fixations"]) {
+    EXPECT_LT(f["reprojection_px"]["left"].get<double>(), 0.9);
+    EXPECT_GT(f["settle_ms"].get<double>(), 0.0);
+    EXPECT_TRUE(f["triangulated_lab_mm"].is_array());
+  }
+  const auto& runs = j["gaze_hold"]["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_TRUE(runs[0]["feed_forward"].get<bool>());
+  EXPECT_LE(runs[0]["worst_px"]["left"].get<double>(), 2.0);
+  EXPECT_LE(runs[0]["worst_px"]["right"].get<double>(), 2.0);
+  EXPECT_FALSE(runs[1]["feed_forward"].get<bool>());
+  EXPECT_NEAR(j["gaze_hold"]["peak_flange_rate_dps"].get<double>(), 100.0, 0.5);
+  EXPECT_LT(j["after_hold"]["triangulation_error_mm"].get<double>(), 3.0);
+}
+
 }  // namespace

@@ -17,8 +17,11 @@ add_executable(headkit_host_tests
   test_rigid.cpp
   test_robot_state.cpp
   test_stereo.cpp
+  test_svg_plot.cpp
   test_trajectory.cpp
   test_val_location.cpp)
-target_link_libraries(headkit_host_tests PRIVATE headkit::host headkit::protocol headkit::firmware GTest::gtest_main)
+# svg_plot: the tuning plot writer, from tools/headkit.
+target_link_libraries(headkit_host_tests PRIVATE headkit::host headkit::protocol headkit::firmware headkit_servo_tools
+                      GTest::gtest_main)
 headkit_strict(headkit_host_tests)
 gtest_discover_tests(headkit_host_tests DISCOVERY_TIMEOUT 60)

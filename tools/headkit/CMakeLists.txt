@@ -17,10 +17,17 @@ target_include_directories(headkit_vision_session PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(headkit_vision_session PUBLIC headkit::host)
 headkit_strict(headkit_vision_session)
 
+# Measuring the servo over the protocol (bench servo, tune): the CLI and its tests share
+# it. The figures compare with the plant model's bound and the firmware's own tuning rule.
+add_library(headkit_servo_tools STATIC servo_bench.cpp axis_tuning.cpp svg_plot.cpp)
+target_include_directories(headkit_servo_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(headkit_servo_tools PUBLIC headkit::host headkit_plant headkit_firmware)
+headkit_strict(headkit_servo_tools)
+
 add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp
-               commands_device.cpp commands_stream.cpp command_flash.cpp command_session.cpp servo_bench.cpp)
+               commands_device.cpp commands_stream.cpp command_flash.cpp command_session.cpp command_tune.cpp)
 set_target_properties(headkit_cli PROPERTIES OUTPUT_NAME headkit)
-# The servo bench compares with the plant model's own time-optimal bound (boards/plant).
-target_link_libraries(headkit_cli PRIVATE headkit::host headkit_device_process headkit_vision_session headkit_plant CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(headkit_cli PRIVATE headkit::host headkit_device_process headkit_vision_session headkit_servo_tools
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
 headkit_strict(headkit_cli)
 install(TARGETS headkit_cli RUNTIME DESTINATION bin)

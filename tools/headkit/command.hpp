@@ -36,6 +36,7 @@ void add_device_commands(CLI::App& app, Context& ctx);
 void add_stream_commands(CLI::App& app, Context& ctx);
 void add_flash_command(CLI::App& app, Context& ctx);
 void add_session_command(CLI::App& app, Context& ctx);
+void add_tune_command(CLI::App& app, Context& ctx);
 // The head named by --port, or the one --sim / --qemu started (once per process).
 std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz);
 // What connect_head() talks to, in words (the simulator started, or the port).

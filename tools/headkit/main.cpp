@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   headkit::cli::add_stream_commands(app, ctx);
   headkit::cli::add_flash_command(app, ctx);
   headkit::cli::add_session_command(app, ctx);
+  headkit::cli::add_tune_command(app, ctx);
 
   // CLI11 would only say "a subcommand is required"; name the word it did not know.
   for (int i = 1; i < argc; ++i) {

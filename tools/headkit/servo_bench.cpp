@@ -13,12 +13,12 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 using device::AxisAngles_deg;
 
+}  // namespace
+
 void home(device::HeadClient& head) {
   head.move_to({0, 0, 0});
   head.wait_settled(0.02);
 }
-
-}  // namespace
 
 std::vector<SaccadeFigure> bench_saccades(device::HeadClient& head) {
   std::vector<SaccadeFigure> out;
@@ -44,45 +44,65 @@ std::vector<SaccadeFigure> bench_saccades(device::HeadClient& head) {
   return out;
 }
 
+SineRun pursue_sine(device::HeadClient& head, int axis, double peak_dps, double frequency_hz, double seconds) {
+  home(head);
+  SineRun run;
+  run.axis = axis;
+  run.peak_dps = peak_dps;
+  run.frequency_hz = frequency_hz;
+  run.seconds = seconds;
+  run.start_host_us = static_cast<double>(head.session().host_time_us()) + 5000.0;
+  head.start_recording();
+  // Stream at 200 Hz (a fast camera's frame rate), each target stamped with the host
+  // time it holds for: the firmware extrapolates with the velocity, so link latency and
+  // jitter drop out. (QEMU's UART model takes only some 10-20 kB/s from a pty: 1 kHz of
+  // 34-byte setpoints would queue up there and arrive ever later.)
+  auto next = std::chrono::steady_clock::now();
+  for (;;) {
+    const double now = static_cast<double>(head.session().host_time_us());
+    if (now > run.start_host_us + seconds * 1e6) break;
+    const double at = std::max(now, run.start_host_us);
+    AxisAngles_deg p{0, 0, 0}, v{0, 0, 0};
+    p[axis] = now < run.start_host_us ? 0.0 : run.target_deg(at);
+    v[axis] = now < run.start_host_us ? 0.0 : run.target_dps(at);
+    head.track(p, v, at);
+    next += std::chrono::milliseconds(5);
+    std::this_thread::sleep_until(next);
+  }
+  run.samples = head.stop_recording();
+  home(head);
+  return run;
+}
+
+double SineRun::target_deg(double host_us) const {
+  const double w = 2 * kPi * frequency_hz;
+  return peak_dps / w * std::sin(w * (host_us - start_host_us) * 1e-6);
+}
+
+double SineRun::target_dps(double host_us) const {
+  return peak_dps * std::cos(2 * kPi * frequency_hz * (host_us - start_host_us) * 1e-6);
+}
+
+PursuitFigure SineRun::figure() const {
+  double sum = 0, worst = 0;
+  int n = 0;
+  for (const auto& s : samples) {
+    // After the start-up transient, while the target streams.
+    if (s.host_time_us < start_host_us + 0.5e6 || s.host_time_us > start_host_us + seconds * 1e6) continue;
+    const double e = device::deg_of_steps(s.telemetry.position[axis]) - target_deg(s.host_time_us);
+    sum += e * e;
+    worst = std::max(worst, std::fabs(e));
+    ++n;
+  }
+  return {protocol::kAxisNames[axis], peak_dps, frequency_hz, n ? std::sqrt(sum / n) : NAN, worst};
+}
+
 std::vector<PursuitFigure> bench_pursuit(device::HeadClient& head, double peak_dps, double frequency_hz,
                                          double seconds) {
   std::vector<PursuitFigure> out;
-  const double w = 2 * kPi * frequency_hz, amplitude = peak_dps / w;
   for (int axis = 0; axis < device::kHeadAxes; ++axis) {
-    home(head);
-    const double t0 = static_cast<double>(head.session().host_time_us()) + 5000.0;
-    auto target = [&](double host_us) { return amplitude * std::sin(w * (host_us - t0) * 1e-6); };
-    auto speed = [&](double host_us) { return peak_dps * std::cos(w * (host_us - t0) * 1e-6); };
-    head.start_recording();
-    // Stream at 200 Hz (a fast camera's frame rate), each target stamped with the host
-    // time it holds for: the firmware extrapolates with the velocity, so link latency and
-    // jitter drop out. (QEMU's UART model takes only some 10-20 kB/s from a pty: 1 kHz of
-    // 34-byte setpoints would queue up there and arrive ever later.)
-    auto next = std::chrono::steady_clock::now();
-    for (;;) {
-      const double now = static_cast<double>(head.session().host_time_us());
-      if (now > t0 + seconds * 1e6) break;
-      const double at = std::max(now, t0);
-      AxisAngles_deg p{0, 0, 0}, v{0, 0, 0};
-      p[axis] = now < t0 ? 0.0 : target(at);
-      v[axis] = now < t0 ? 0.0 : speed(at);
-      head.track(p, v, at);
-      next += std::chrono::milliseconds(5);
-      std::this_thread::sleep_until(next);
-    }
-    const auto samples = head.stop_recording();
-    double sum = 0, worst = 0;
-    int n = 0;
-    for (const auto& s : samples) {
-      if (s.host_time_us < t0 + 0.5e6 || s.host_time_us > t0 + seconds * 1e6) continue;  // after the start-up
-      const double e = device::deg_of_steps(s.telemetry.position[axis]) - target(s.host_time_us);
-      sum += e * e;
-      worst = std::max(worst, std::fabs(e));
-      ++n;
-    }
-    out.push_back({protocol::kAxisNames[axis], peak_dps, frequency_hz, n ? std::sqrt(sum / n) : NAN, worst});
+    out.push_back(pursue_sine(head, axis, peak_dps, frequency_hz, seconds).figure());
   }
-  home(head);
   return out;
 }
 

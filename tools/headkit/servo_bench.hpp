@@ -28,6 +28,20 @@ struct TickFigure {
   std::string measured_on;
 };
 
+// One axis following a streamed sinusoid (the others held at 0), with its telemetry.
+struct SineRun {
+  int axis;
+  double peak_dps, frequency_hz, seconds, start_host_us;
+  std::vector<device::TelemetrySample> samples;
+  double target_deg(double host_us) const;
+  double target_dps(double host_us) const;
+  PursuitFigure figure() const;  // RMS and worst error after the first 0.5 s
+};
+SineRun pursue_sine(device::HeadClient& head, int axis, double peak_dps, double frequency_hz, double seconds);
+
+// Every axis to 0, settled.
+void home(device::HeadClient& head);
+
 std::vector<SaccadeFigure> bench_saccades(device::HeadClient& head);
 std::vector<PursuitFigure> bench_pursuit(device::HeadClient& head, double peak_dps = 30.0, double frequency_hz = 0.5,
                                          double seconds = 3.0);

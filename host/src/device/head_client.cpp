@@ -14,12 +14,6 @@ using namespace protocol;
 int32_t steps_of_deg(double deg) { return protocol::steps_of_deg(deg); }
 double deg_of_steps(int32_t steps) { return protocol::deg_of_steps(steps); }
 
-namespace {
-// Telemetry units: following error 2^-20 turn, velocity 2^-12 turn/s.
-double deg_of_following_error(int16_t e) { return e * 360.0 / 1048576.0; }
-double dps_of_velocity(int16_t v) { return v * 360.0 / 4096.0; }
-}  // namespace
-
 std::unique_ptr<HeadClient> HeadClient::open(const std::string& port, uint16_t telemetry_hz,
                                              const SessionOptions& options) {
   return std::make_unique<HeadClient>(Session::open(port, options), telemetry_hz);
@@ -53,8 +47,8 @@ HeadStatus HeadClient::status_of(const TelemetrySample& s) const {
     AxisStatus& x = st.axes[a];
     x.name = kAxisNames[a];
     x.position_deg = deg_of_steps(s.telemetry.position[a]);
-    x.velocity_dps = dps_of_velocity(s.telemetry.velocity[a]);
-    x.following_error_deg = deg_of_following_error(s.telemetry.following_error[a]);
+    x.velocity_dps = protocol::dps_of_telemetry_velocity(s.telemetry.velocity[a]);
+    x.following_error_deg = protocol::deg_of_following_error(s.telemetry.following_error[a]);
     x.effort_percent = s.telemetry.effort[a];
     x.state = static_cast<AxisState>(s.telemetry.state[a]);
   }
