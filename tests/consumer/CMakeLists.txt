@@ -1,8 +1,10 @@
 # Installs the package into a scratch prefix and builds a tiny out-of-tree vision program
-# against it twice: with find_package(headkit) and with pkg-config. The consumer gets the
-# build's own compiler flags, so a sanitizer build links its sanitized library.
+# against it twice: with find_package(headkit) and with pkg-config; then builds
+# tools/examples/vision_program the same way and runs it against the installed
+# headkit-sim. The consumers get the build's own compiler flags, so a sanitizer build
+# links its sanitized library.
 add_test(NAME package.out_of_tree_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/project ${CMAKE_CURRENT_BINARY_DIR}/work ${CMAKE_CXX_COMPILER}
-                 "${CMAKE_CXX_FLAGS}")
+                 "${CMAKE_CXX_FLAGS}" ${PROJECT_SOURCE_DIR}/tools/examples/vision_program)
 set_tests_properties(package.out_of_tree_consumer PROPERTIES RESOURCE_LOCK build_tree TIMEOUT 300)
