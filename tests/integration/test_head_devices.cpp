@@ -137,6 +137,24 @@ TEST_P(HeadDevice, AHostOfAnotherSchemaCannotEnableTheMotors) {
   for (const auto& a : head->status().axes) EXPECT_EQ(a.state, protocol::AxisState::disabled);
 }
 
+TEST_P(HeadDevice, KeepalivesKeepTheClockSyncFedSoTelemetryTimesStayTrue) {
+  auto head = connect();
+  std::this_thread::sleep_for(1500ms);
+  // A ping every 100 ms, each a clock-sync sample (only the handshake's few once did).
+  const ClockSync clock = head->session().clock();
+  EXPECT_GE(clock.samples(), 10u);
+  // Each frame's MCU stamp, on the host clock, falls just before its arrival.
+  head->start_recording();
+  std::this_thread::sleep_for(300ms);
+  const auto samples = head->stop_recording();
+  ASSERT_GT(samples.size(), 100u);
+  for (const auto& s : samples) {
+    const double latency_ms = (s.received_host_us - s.host_time_us) / 1e3;
+    EXPECT_GT(latency_ms, -2.0);
+    EXPECT_LT(latency_ms, 20.0);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(SimAndQemu, HeadDevice, testing::Values(DeviceProcess::Kind::sim, DeviceProcess::Kind::qemu),
                          device_name);
 

@@ -173,6 +173,18 @@ void Session::run_command(uint8_t id, const char* name, const uint8_t* payload, 
   if (result.outcome == Sender::Outcome::gave_up) throw DeviceTimeout(std::string(name) + ": gave up retransmitting");
 }
 
+void Session::finish(uint16_t sequence, Sender::Outcome outcome, uint8_t reason) {
+  // Nobody waits for a ping: it only frees the keepalive slot. (Recording it as pending
+  // once left pending_ never empty again, so no further ping went out and the clock sync
+  // starved after the handshake.)
+  if (static_cast<int32_t>(sequence) == keepalive_sequence_) {
+    keepalive_sequence_ = -1;
+    return;
+  }
+  pending_[sequence] = {true, outcome, reason};
+  changed_.notify_all();
+}
+
 void Session::mark_lost(const DeviceLost& e) {
   error_ = std::string("device lost: ") + e.what();
   lost_ = true;
@@ -184,14 +196,7 @@ bool Session::service_sender() {
     sender_->service(
         static_cast<uint64_t>(now_us()),
         [&](const Sender::Slot& s) { send_frame(s.message_id, s.sequence, s.flags, s.payload, s.size); },
-        [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
-          if (static_cast<int32_t>(seq) == keepalive_sequence_) {  // nobody waits for a ping
-            keepalive_sequence_ = -1;
-            return;
-          }
-          pending_[seq] = {true, outcome, reason};
-          changed_.notify_all();
-        });
+        [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) { finish(seq, outcome, reason); });
     return true;
   } catch (const DeviceLost& e) {
     mark_lost(e);
@@ -226,10 +231,7 @@ void Session::io_loop() {
 
 void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t size) {
   const int64_t now = now_us();
-  auto done = [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) {
-    pending_[seq] = {true, outcome, reason};
-    changed_.notify_all();
-  };
+  auto done = [&](uint16_t seq, uint8_t, Sender::Outcome outcome, uint8_t reason) { finish(seq, outcome, reason); };
   switch (h.message_id) {
     case Ack::kId: {
       Ack a;

@@ -124,6 +124,8 @@ class Session {
   // With mutex_ held: sends what is due; false (and the session lost) if the port failed.
   bool service_sender();
   void mark_lost(const DeviceLost& e);
+  // With mutex_ held: a command was answered (or given up on).
+  void finish(uint16_t sequence, Sender::Outcome outcome, uint8_t reason);
   void on_frame(const protocol::FrameHeader& header, const uint8_t* payload, std::size_t size);
   void run_command(uint8_t id, const char* name, const uint8_t* payload, std::size_t size, bool sync = false);
   void send_frame(uint8_t id, uint16_t sequence, uint8_t flags, const uint8_t* payload, std::size_t size);
