@@ -40,5 +40,24 @@ TEST(ClockSync, TracksOffsetAndDriftThroughWrapsAndSlowReplies) {
   EXPECT_LT(sync.min_rtt_us(), 350);
 }
 
+TEST(ClockSync, FitsARateOnlyFromBestExchangesASecondApart) {
+  // The MCU clock runs at the host's rate. The best exchanges (1 ms round trips) all come
+  // in the first 0.2 s, their one-way split drifting by 3 us each (queueing, not clock);
+  // later ones are slow (4 ms) and so not used. A rate fitted from the quick cluster
+  // alone (as it once was, because all exchanges together span 5 s) would be 3e-4 off,
+  // 1.5 ms after 5 s; the fit must keep rate 1 until its own exchanges span a second.
+  ClockSync sync;
+  for (int k = 0; k < 20; ++k) {
+    const double sent = k * 10'000.0, out = 500 + 3 * k, back = 500 - 3 * k;
+    sync.add(static_cast<int64_t>(sent), static_cast<uint32_t>(sent + out), static_cast<int64_t>(sent + out + back));
+  }
+  for (int k = 3; k <= 50; ++k) {
+    const double sent = k * 100'000.0;
+    sync.add(static_cast<int64_t>(sent), static_cast<uint32_t>(sent + 2000), static_cast<int64_t>(sent + 4000));
+  }
+  EXPECT_DOUBLE_EQ(sync.rate(), 1.0);
+  EXPECT_LT(std::abs(sync.mcu_at(5'000'000) - 5'000'000.0), 100.0);
+}
+
 }  // namespace
 }  // namespace headkit::device

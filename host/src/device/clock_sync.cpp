@@ -56,8 +56,13 @@ void ClockSync::fit() {
   // (which may step once a millisecond, as the simulators' do) say nothing about drift,
   // and a wrong rate extrapolates into seconds of error. Until then, and never beyond
   // +-1 % (any crystal or RC oscillator), rate 1 with the offset from the mean.
-  double first = samples_.front().host_mid_us, last = first;
-  for (const Sample& s : samples_) first = std::min(first, s.host_mid_us), last = std::max(last, s.host_mid_us);
+  // The span of the exchanges fitted, not of all of them.
+  double first = INFINITY, last = -INFINITY;
+  for (const Sample& s : samples_) {
+    if (s.rtt_us > min_rtt_us_ + margin_us_) continue;
+    first = std::min(first, s.host_mid_us);
+    last = std::max(last, s.host_mid_us);
+  }
   rate_ = (n >= 2 && last - first >= 1e6 && shh > 0) ? std::clamp(shm / shh, 0.99, 1.01) : 1.0;
   offset_ = mm - rate_ * mh;
   fitted_ = true;
