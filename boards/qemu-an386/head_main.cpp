@@ -46,6 +46,7 @@ class QemuHead final : public firmware::Board {
     }
     pump_tx();
   }
+  size_t serial_tx_backlog() override { return tx_head_ - tx_tail_; }
   void pump_tx() {
     while (tx_tail_ != tx_head_ && board::uart_write_now(tx_ring_[tx_tail_ % sizeof tx_ring_])) ++tx_tail_;
   }

@@ -30,6 +30,7 @@ class HeadBoard final : public firmware::Board {
   int32_t encoder_counts(int axis) override;
   void set_motor(int axis, bool enabled, float duty) override;
   void serial_write(const uint8_t* bytes, size_t size) override;
+  size_t serial_tx_backlog() override { return tx_head_ - tx_tail_; }  // in flight counts too
   void kick_watchdog() override;
   bool estop_input() override;
 

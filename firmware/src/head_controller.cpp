@@ -268,6 +268,12 @@ void HeadController::report(FaultCode code, int axis, int32_t detail) {
 }
 
 void HeadController::send_telemetry() {
+  // A link slower than the telemetry rate (QEMU's UART, a congested USB bridge) gets
+  // fewer frames, each fresh, instead of ever older ones; the events wait for the next.
+  if (board_.serial_tx_backlog() > kTelemetryBacklogLimit_bytes) {
+    ++telemetry_deferred_;
+    return;
+  }
   Telemetry t;
   for (int i = 0; i < kAxisCount; ++i) {
     const Axis& a = axes_[i];

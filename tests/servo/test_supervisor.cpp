@@ -218,5 +218,33 @@ TEST(Supervisor, APixelTargetIsCentredThroughTheSharedFixedPointCode) {
   EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), 0.0, 0.02);  // the other eye stays
 }
 
+
+TEST(Supervisor, TelemetryWaitsWhileTheSerialPortIsBackedUpAndKeepsItsEvents) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  TelemetryRequest tr;
+  tr.rate_hz = 1000;
+  ASSERT_TRUE(d.command(tr));
+  d.run_ms(20);
+  const size_t before = d.telemetry.size();
+  ASSERT_GE(before, 15u);
+  // A link that has not drained: no telemetry is queued behind it, motion goes on.
+  d.head.set_serial_backlog(1000);
+  d.saccade(0, 41, 0);  // refused: an event the next telemetry frame must still carry
+  d.run_ms(50);
+  EXPECT_EQ(d.telemetry.size(), before);
+  EXPECT_GE(d.head.core().telemetry_deferred(), 45u);
+  d.head.set_serial_backlog(0);
+  d.run_ms(5);
+  ASSERT_GT(d.telemetry.size(), before);
+  EXPECT_TRUE(d.telemetry[before].faults & fault_bit(FaultCode::target_rejected));
+  // Below the limit (a frame being sent) telemetry flows at its rate.
+  d.head.set_serial_backlog(46);
+  const size_t flowing = d.telemetry.size();
+  d.run_ms(20);
+  EXPECT_GE(d.telemetry.size() - flowing, 19u);
+}
+
 }  // namespace
 }  // namespace headkit::servo_test

@@ -24,6 +24,10 @@ class Board {
   // Queues bytes for the serial port (never blocks; a board drops what does not fit and
   // says so in its counters).
   virtual void serial_write(const uint8_t* bytes, size_t size) = 0;
+  // Bytes queued by serial_write and not yet on the wire. The core sends no telemetry
+  // while this is above a frame or two: telemetry is latest-wins, and a standing queue
+  // of old frames would only delay what follows (and mislead the host's clock sync).
+  virtual size_t serial_tx_backlog() { return 0; }
   virtual void kick_watchdog() = 0;
   // The emergency-stop input (true: stop now).
   virtual bool estop_input() = 0;

@@ -45,6 +45,8 @@ class HeadController {
   const AxisConfig& axis_config(int axis) const { return axes_[axis].config; }
   float period_s() const { return dt_s_; }
   uint32_t ticks() const { return tick_count_; }
+  // Telemetry frames not sent because the serial port was still busy with earlier bytes.
+  uint32_t telemetry_deferred() const { return telemetry_deferred_; }
 
   // The endpoint's handler interface (protocol/firmware_endpoint.hpp).
   void identify(protocol::Identify& id);
@@ -109,6 +111,8 @@ class HeadController {
   uint32_t telemetry_period_ticks_ = 0, telemetry_countdown_ = 0;
   uint32_t last_rx_errors_ = 0;
   uint32_t tick_count_ = 0, overruns_ = 0;
+  uint32_t telemetry_deferred_ = 0;
+  static constexpr size_t kTelemetryBacklogLimit_bytes = 128;  // under three telemetry frames
   uint64_t tick_ns_sum_ = 0;
   uint32_t tick_ns_max_ = 0, tick_ns_count_ = 0;
 };

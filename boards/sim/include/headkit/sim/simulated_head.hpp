@@ -31,6 +31,8 @@ class SimulatedHead final : public firmware::Board {
   plant::GearmotorPlant& plant(int axis) { return plants_[axis]; }
   double time_s() const { return static_cast<double>(time_us_) * 1e-6; }
   void set_estop(bool on) { estop_ = on; }
+  // A slow link for tests: the bytes serial_tx_backlog() reports as still queued.
+  void set_serial_backlog(std::size_t bytes) { serial_backlog_ = bytes; }
 
   // Board
   uint32_t now_us() override { return static_cast<uint32_t>(time_us_); }
@@ -41,6 +43,7 @@ class SimulatedHead final : public firmware::Board {
     duty_[axis] = duty;
   }
   void serial_write(const uint8_t* bytes, std::size_t size) override { tx_.insert(tx_.end(), bytes, bytes + size); }
+  std::size_t serial_tx_backlog() override { return serial_backlog_; }
   void kick_watchdog() override { ++watchdog_kicks_; }
   bool estop_input() override { return estop_; }
 
@@ -54,6 +57,7 @@ class SimulatedHead final : public firmware::Board {
   double period_us_;
   double time_accumulator_us_ = 0;
   bool estop_ = false;
+  std::size_t serial_backlog_ = 0;
   uint64_t watchdog_kicks_ = 0;
   std::vector<uint8_t> tx_;
   std::chrono::steady_clock::time_point epoch_ = std::chrono::steady_clock::now();
