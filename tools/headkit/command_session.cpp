@@ -11,6 +11,12 @@
 namespace headkit::cli {
 namespace {
 
+// Telemetry at 500 Hz: QEMU's UART model writes the pty a byte at a time, and at 1 kHz
+// (46 kB/s) its main loop falls behind now and then, which delays the setpoints it
+// receives too and, through the clock sync, the gaze; 500 Hz still gives a frame every
+// 2 ms to measure the gaze with.
+constexpr uint16_t kSessionTelemetryHz = 500;
+
 Json fixation_json(const FixationFigure& f) {
   return {{"target_lab_mm", vector_json(Eigen::VectorXd(f.target_lab_mm))},
           {"target_deg", f.target_deg},
@@ -48,7 +54,7 @@ void add_session_command(CLI::App& app, Context& ctx) {
       on.qemu = DeviceProcess::available(DeviceProcess::Kind::qemu);
       on.sim = !on.qemu;
     }
-    auto head = connect_head(on, 1000);
+    auto head = connect_head(on, kSessionTelemetryHz);
     const std::string device = connected_head_description(on);
     const VisionSessionReport r = run_vision_session(*head, *options);
 
