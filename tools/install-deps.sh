@@ -14,6 +14,7 @@ packages=(
   qemu-system-arm                         # runs the Cortex-M4 images (golden vectors, costs)
   clang libclang-rt-14-dev                # libFuzzer (with ASan + UBSan) for the protocol fuzz target
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M builds
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python bindings and their tests
 )
 if [[ "${1:-}" == "--bench" ]]; then packages+=(libopencv-calib3d-dev); fi
 

@@ -1,0 +1,20 @@
+// `import headkit`: the host library for Python vision programs. Angles are radians, as in
+// the C++ library, except the device session, which like HeadClient speaks degrees.
+#include "numpy_views.hpp"
+#include "headkit/device/session.hpp"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_headkit, m) {
+  m.doc() = "headkit: PUMA and head frames, VAL locations, fixation, projection, stereo and the head's device session";
+  // Base first: pybind11 tries the latest registration first, so the specific ones win.
+  auto error = py::register_exception<headkit::Error>(m, "Error", PyExc_RuntimeError);
+  py::register_exception<headkit::InvalidArgument>(m, "InvalidArgument", error.ptr());
+  py::register_exception<headkit::BehindCamera>(m, "BehindCamera", error.ptr());
+  py::register_exception<headkit::Unreachable>(m, "Unreachable", error.ptr());
+  py::register_exception<headkit::device::DeviceTimeout>(m, "DeviceTimeout", error.ptr());
+  py::register_exception<headkit::device::CommandRefused>(m, "CommandRefused", error.ptr());
+  headkit::python::bind_kinematics(m);
+  headkit::python::bind_vision(m);
+  headkit::python::bind_device(m);
+}

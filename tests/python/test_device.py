@@ -1,0 +1,56 @@
+"""The device session from Python against headkit-sim: status, a saccade, refusal beyond a
+limit, pursuit with a recording as NumPy arrays."""
+import numpy as np
+import pytest
+
+import headkit
+
+
+@pytest.fixture
+def head():
+    with headkit.Simulator() as sim:
+        with headkit.HeadClient(sim.port) as client:
+            yield client
+
+
+def test_status_names_the_firmware_and_three_axes(head):
+    st = head.status()
+    assert st["board"] == "headkit-sim"
+    assert [a["name"] for a in st["axes"]] == ["alt", "az_left", "az_right"]
+    assert all(a["state"] == "disabled" for a in st["axes"])
+    assert head.limits_deg()[1] == pytest.approx((-40.0, 40.0))
+
+
+def test_a_saccade_settles_on_its_target(head):
+    head.enable()
+    head.move_to([8.0, -6.0, 4.0])
+    done = head.wait_settled(0.05)
+    assert 10 < done["settle_ms"] < 80
+    assert [a["position_deg"] for a in done["axes"]] == pytest.approx([8.0, -6.0, 4.0], abs=0.05)
+
+
+def test_a_target_beyond_a_limit_is_refused_before_it_is_sent(head):
+    head.enable()
+    with pytest.raises(headkit.InvalidArgument, match="az_left"):
+        head.move_to([0.0, 60.0, 0.0])
+    with pytest.raises(headkit.InvalidArgument, match="three values"):
+        head.move_to([0.0, 1.0])
+
+
+def test_pursuit_follows_a_ramp_and_the_recording_is_numpy(head):
+    import time
+
+    head.enable()
+    head.start_recording()
+    t0 = head.host_time_us() + 5000
+    speed = 20.0  # deg/s on az_right
+    while head.host_time_us() < t0 + 1e6:
+        now = max(head.host_time_us(), t0)
+        head.track([0.0, 0.0, speed * (now - t0) * 1e-6], [0.0, 0.0, speed], now)
+        time.sleep(0.005)
+    rec = head.stop_recording()
+    t, pos = rec["host_time_us"], rec["position_deg"]
+    assert pos.shape == (t.shape[0], 3) and t.shape[0] > 800
+    late = (t > t0 + 0.3e6) & (t < t0 + 1e6)
+    error = pos[late, 2] - speed * (t[late] - t0) * 1e-6
+    assert np.sqrt(np.mean(error ** 2)) < 0.05
