@@ -56,6 +56,11 @@ class SimDriver {
     }
     drain();
   }
+  bool start_telemetry(uint16_t rate_hz) {
+    TelemetryRequest r;
+    r.rate_hz = rate_hz;
+    return command(r);
+  }
   bool enable_all() {
     Enable e;
     e.axis_mask = 7;

@@ -97,9 +97,7 @@ TEST(Supervisor, AStuckEncoderFaultsAndSwitchesEveryMotorOff) {
   SimDriver d;
   d.handshake();
   ASSERT_TRUE(d.enable_all());
-  TelemetryRequest tr;
-  tr.rate_hz = 1000;
-  ASSERT_TRUE(d.command(tr));
+  ASSERT_TRUE(d.start_telemetry(1000));
   d.head.plant(0).freeze_encoder();
   d.saccade(15, 0, 0);
   d.run_ms(200);
@@ -137,9 +135,7 @@ TEST(Supervisor, GarbageOnTheLineDuringMotionLeavesTheMotionUnchangedAndIsCounte
     SimDriver d;
     d.handshake();
     EXPECT_TRUE(d.enable_all());
-    TelemetryRequest tr;
-    tr.rate_hz = 500;
-    EXPECT_TRUE(d.command(tr));
+    EXPECT_TRUE(d.start_telemetry(500));
     d.saccade(-8, 12, -15);
     std::mt19937 rng(3);
     std::vector<float> path;
@@ -223,9 +219,7 @@ TEST(Supervisor, TelemetryWaitsWhileTheSerialPortIsBackedUpAndKeepsItsEvents) {
   SimDriver d;
   d.handshake();
   ASSERT_TRUE(d.enable_all());
-  TelemetryRequest tr;
-  tr.rate_hz = 1000;
-  ASSERT_TRUE(d.command(tr));
+  ASSERT_TRUE(d.start_telemetry(1000));
   d.run_ms(20);
   const size_t before = d.telemetry.size();
   ASSERT_GE(before, 15u);

@@ -34,12 +34,6 @@ py::dict status_dict(const HeadStatus& st) {
   return d;
 }
 
-Eye eye_of(const std::string& name) {
-  if (name == "left") return Eye::left;
-  if (name == "right") return Eye::right;
-  throw InvalidArgument("eye must be 'left' or 'right', not '" + name + "'");
-}
-
 py::dict recording_dict(const std::vector<device::TelemetrySample>& samples) {
   const auto n = static_cast<Eigen::Index>(samples.size());
   Array time({static_cast<py::ssize_t>(n)});

@@ -9,12 +9,6 @@
 namespace headkit::python {
 namespace {
 
-Eye eye_of(const std::string& name) {
-  if (name == "left") return Eye::left;
-  if (name == "right") return Eye::right;
-  throw InvalidArgument("eye must be 'left' or 'right', not '" + name + "'");
-}
-
 py::tuple angles_tuple(const HeadAngles& a) { return py::make_tuple(a.alt_rad, a.az_left_rad, a.az_right_rad); }
 
 }  // namespace

@@ -8,12 +8,6 @@
 namespace headkit::python {
 namespace {
 
-Eye eye_of(const std::string& name) {
-  if (name == "left") return Eye::left;
-  if (name == "right") return Eye::right;
-  throw InvalidArgument("eye must be 'left' or 'right', not '" + name + "'");
-}
-
 Array project_through(const Intrinsics& camera, const RigidTransform& world_to_camera, const Array& points) {
   const auto p = columns_of<3>(points, "points");
   Array out = new_rows(p.cols(), 2);

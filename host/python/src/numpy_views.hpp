@@ -1,4 +1,4 @@
-// NumPy batches as Eigen views, without copying: an (N, 3) C-ordered array of float64 is
+// What the binding files share. NumPy batches as Eigen views, without copying: an (N, 3) C-ordered array of float64 is
 // exactly the memory of a column-major 3 x N matrix, so points go through the library's
 // batch kernels in place.
 #pragma once
@@ -10,6 +10,7 @@
 #include <string>
 
 #include "headkit/error.hpp"
+#include "headkit/shared/eye.hpp"
 
 namespace headkit::python {
 
@@ -58,6 +59,13 @@ inline Eigen::Matrix4d matrix4_of(const Array& a, const char* what) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = a.at(r, c);
   return m;
+}
+
+// "left" or "right", as Python passes an eye.
+inline Eye eye_of(const std::string& name) {
+  if (name == "left") return Eye::left;
+  if (name == "right") return Eye::right;
+  throw InvalidArgument("eye must be 'left' or 'right', not '" + name + "'");
 }
 
 void bind_kinematics(py::module_& m);
