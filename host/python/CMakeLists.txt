@@ -2,11 +2,16 @@
 # package directory (headkit/__init__.py and the _headkit module) is assembled in the
 # build tree, so PYTHONPATH=build/release/host/python works without installing.
 find_package(pybind11 2.6 CONFIG REQUIRED)
-pybind11_add_module(headkit_python MODULE src/module.cpp src/bind_kinematics.cpp src/bind_vision.cpp
+# NO_EXTRAS: no link-time optimisation or stripping (a few hundred KiB more, a quicker
+# build, and no lto-wrapper chatter in CI logs); symbols stay hidden either way.
+pybind11_add_module(headkit_python MODULE NO_EXTRAS src/module.cpp src/bind_kinematics.cpp src/bind_vision.cpp
                     src/bind_device.cpp)
 set_target_properties(headkit_python PROPERTIES OUTPUT_NAME _headkit
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/headkit)
 target_link_libraries(headkit_python PRIVATE headkit::host)
+# Only PyInit__headkit leaves the module: the static libraries inside it stay private, so
+# they cannot clash with another extension's copy of the same names (OpenCV's, say).
+target_link_options(headkit_python PRIVATE -Wl,--exclude-libs,ALL)
 headkit_strict(headkit_python)
 configure_file(headkit/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/headkit/__init__.py COPYONLY)
 
