@@ -3,7 +3,7 @@
 // escaped.
 #include "svg_plot.hpp"
 
-#include <regex>
+#include <cstdio>
 
 #include "test_support.hpp"
 
@@ -38,13 +38,14 @@ TEST(SvgPlot, PointsLandWhereTheirValuesSay) {
   // x 0..10 and y 0..10 are tick-aligned, so the data fills the frame exactly.
   plot.add({"p", "x", "y", {{"line", "#000", {0, 10}, {0, 10}}}});
   const std::string svg = plot.render();
-  const std::regex polyline("points=\"([0-9.]+),([0-9.]+) ([0-9.]+),([0-9.]+) \"");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(svg, m, polyline)) << svg;
+  const size_t at = svg.find("points=\"");
+  ASSERT_NE(at, std::string::npos) << svg;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  ASSERT_EQ(std::sscanf(svg.c_str() + at, "points=\"%lf,%lf %lf,%lf", &x0, &y0, &x1, &y1), 4);
   // Frame: x from 70 to 900 - 150, y from the panel's top + 30 to its bottom - 42.
-  EXPECT_DOUBLE_EQ(std::stod(m[1]), 70.0);
-  EXPECT_DOUBLE_EQ(std::stod(m[3]), 750.0);
-  EXPECT_GT(std::stod(m[2]), std::stod(m[4]));  // y up
+  EXPECT_DOUBLE_EQ(x0, 70.0);
+  EXPECT_DOUBLE_EQ(x1, 750.0);
+  EXPECT_GT(y0, y1);  // y up
 }
 
 TEST(SvgPlot, BadSeriesAreRefusedByNameAndTextIsEscaped) {
