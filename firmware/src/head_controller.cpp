@@ -150,8 +150,13 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
         return;
       }
       const float t = static_cast<float>(static_cast<int32_t>(now_us - a.track_t0_us)) * 1e-6f;
-      float p = a.track_position_rad + a.track_velocity_rad_s * t;
-      float v = a.track_velocity_rad_s;
+      // Along the streamed velocity and the acceleration of successive velocities; the
+      // acceleration only over the next 20 ms (two updates at 100 Hz), after which it is
+      // a guess: then on at the velocity reached.
+      const float t_accel = clamp(t, -kPursuitAccelerationHorizon_s, kPursuitAccelerationHorizon_s);
+      const float accel = a.track_acceleration_rad_s2;
+      float p = a.track_position_rad + a.track_velocity_rad_s * t + accel * t_accel * (t - 0.5f * t_accel);
+      float v = a.track_velocity_rad_s + accel * t_accel;
       // Never follow past a soft limit: stop at it.
       if (p <= a.config.soft.min_rad || p >= a.config.soft.max_rad) {
         p = clamp(p, a.config.soft.min_rad, a.config.soft.max_rad);
@@ -351,8 +356,10 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
     const float v = rad_s_of(t.velocity[i]);
     // Acceleration feed-forward from successive streamed velocities.
     const float dt = static_cast<float>(static_cast<int32_t>(t0 - a.track_t0_us)) * 1e-6f;
-    a.track_acceleration_rad_s2 =
+    const float accel =
         (a.state == AxisState::tracking && dt > 1e-4f && dt < 0.05f) ? (v - a.track_velocity_rad_s) / dt : 0.0f;
+    // A velocity that jumps (a new stream) is no acceleration the axis could follow.
+    a.track_acceleration_rad_s2 = clamp(accel, -a.config.motion.max_acceleration, a.config.motion.max_acceleration);
     a.track_position_rad = target[i];
     a.track_velocity_rad_s = v;
     a.track_t0_us = t0;

@@ -73,9 +73,10 @@ TEST(Servo, RandomSaccadesSettleAndStayWithinTheBound) {
   }
 }
 
-// A 30 deg/s peak sinusoid streamed at 1 kHz with velocity and apply-at time, as a host
-// does for smooth pursuit: RMS error of the camera against the target after 0.5 s.
-double pursuit_rms_deg(int axis, double peak_dps, double frequency_hz) {
+// A 30 deg/s peak sinusoid streamed every `period_ms` (1 kHz by default) with velocity
+// and apply-at time, as a host does for smooth pursuit: RMS error of the camera against
+// the target after 0.5 s.
+double pursuit_rms_deg(int axis, double peak_dps, double frequency_hz, int period_ms = 1) {
   SimDriver d;
   d.handshake();
   EXPECT_TRUE(d.enable_all());
@@ -86,12 +87,14 @@ double pursuit_rms_deg(int axis, double peak_dps, double frequency_hz) {
   const double t0 = d.head.time_s();
   for (int ms = 0; ms < 3000; ++ms) {
     const double t = d.head.time_s() - t0;
-    AxisTargets s;
-    s.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
-    s.apply_at_us = d.head.now_us();
-    s.angle[axis] = steps_of_deg(amplitude * std::sin(w * t));
-    s.velocity[axis] = protocol::steps_per_ms_of_dps(peak_dps * std::cos(w * t));
-    d.setpoint(s);
+    if (ms % period_ms == 0) {
+      AxisTargets s;
+      s.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
+      s.apply_at_us = d.head.now_us();
+      s.angle[axis] = steps_of_deg(amplitude * std::sin(w * t));
+      s.velocity[axis] = protocol::steps_per_ms_of_dps(peak_dps * std::cos(w * t));
+      d.setpoint(s);
+    }
     for (int k = 0; k < 10; ++k) {
       d.head.step();
       const double tk = d.head.time_s() - t0;
@@ -105,6 +108,16 @@ double pursuit_rms_deg(int axis, double peak_dps, double frequency_hz) {
   }
   EXPECT_EQ(d.head.core().state(axis), AxisState::tracking);
   return std::sqrt(sum / n);
+}
+
+// Streamed at a camera's 50 Hz, the firmware follows the target between updates along
+// its velocity and the acceleration of successive velocities.
+TEST(Servo, PursuitStreamedAt50HzIsFollowedBetweenUpdates) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const double rms = pursuit_rms_deg(axis, 30.0, 2.0, 20);
+    std::printf("pursuit axis %d at 2 Hz, streamed at 50 Hz: RMS %.4f deg\n", axis, rms);
+    EXPECT_LE(rms, 0.015) << "axis " << axis;
+  }
 }
 
 TEST(Servo, PursuitOfA30DegPerSecondSinusoid) {

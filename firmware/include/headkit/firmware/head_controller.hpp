@@ -113,6 +113,7 @@ class HeadController {
   uint32_t tick_count_ = 0, overruns_ = 0;
   uint32_t telemetry_deferred_ = 0;
   static constexpr size_t kTelemetryBacklogLimit_bytes = 128;  // under three telemetry frames
+  static constexpr float kPursuitAccelerationHorizon_s = 0.02f;
   uint64_t tick_ns_sum_ = 0;
   uint32_t tick_ns_max_ = 0, tick_ns_count_ = 0;
 };
