@@ -34,7 +34,7 @@ struct VisionSessionOptions {
   Eigen::Vector3d held_target_lab_mm{650, 1500, 975};
   device::SwayMotion sway = default_sway();
   double sway_seconds = 2.0;
-  double stream_hz = 200;
+  double stream_hz = 100;
   double detector_resolution_px = 1.0 / 16;  // pixels are reported rounded to this
 
   static std::vector<Eigen::Vector3d> default_targets();

@@ -44,7 +44,9 @@ struct SwayMotion {
 };
 
 struct GazeHoldOptions {
-  double stream_hz = 200;     // a camera's frame rate; QEMU's UART takes no more than this
+  // A camera's frame rate. 100 Hz of setpoints is 4.7 kB/s; QEMU's UART model takes only
+  // ~10 kB/s from its pty, less when the host is busy, and at 200 Hz queued them now and then.
+  double stream_hz = 100;
   bool feed_forward = true;   // stream the gaze-Jacobian rates, else positions only
   double tail_s = 0.2;        // keep streaming the final target this long after the motion
 };
