@@ -54,3 +54,20 @@ def test_pursuit_follows_a_ramp_and_the_recording_is_numpy(head):
     late = (t > t0 + 0.3e6) & (t < t0 + 1e6)
     error = pos[late, 2] - speed * (t[late] - t0) * 1e-6
     assert np.sqrt(np.mean(error ** 2)) < 0.05
+
+
+def test_gaze_is_held_on_a_lab_point_while_the_arm_sways(head):
+    head.enable()
+    robot = headkit.RobotConfig()
+    sway = headkit.SwayMotion(robot.flange_in_lab(), [1, 0.3, 0.5], 500.0, [0.6, 0, 0.8], np.radians(100.0), 1.0)
+    flange, linear, angular = sway.at(0.25)  # mid-swing: at the centre, at the peaks
+    assert np.allclose(flange, robot.flange_in_lab(), atol=1e-9)
+    assert np.linalg.norm(linear) == pytest.approx(500.0)
+    assert np.degrees(np.linalg.norm(angular)) == pytest.approx(100.0)
+    held = head.hold_gaze([650.0, 1500.0, 975.0], sway, 1.0)
+    assert len(held["left_px"]) > 500
+    assert max(held["worst_px"]) <= 2.0
+    without = head.hold_gaze([650.0, 1500.0, 975.0], sway, 1.0, feed_forward=False)
+    assert without["rms_px"][0] > 3 * held["rms_px"][0]
+    with pytest.raises(headkit.InvalidArgument, match="direction"):
+        headkit.SwayMotion(robot.flange_in_lab(), [0, 0, 0], 500.0, [0, 0, 1], 1.0)

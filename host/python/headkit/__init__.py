@@ -20,6 +20,7 @@ from ._headkit import (  # noqa: F401  (the public API)
     RobotConfig,
     StereoRig,
     StereoStatus,
+    SwayMotion,
     Unreachable,
     ValLocation,
     fixate,

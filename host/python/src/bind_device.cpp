@@ -1,8 +1,10 @@
 // The head's device session: HeadClient in degrees, as in C++. Blocking calls release the
 // GIL, so a program's other threads (a camera grabber) keep running while the head moves.
 #include <pybind11/chrono.h>
+#include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include "headkit/device/gaze_hold.hpp"
 #include "headkit/device/head_client.hpp"
 #include "headkit/protocol/units.hpp"
 #include "numpy_views.hpp"
@@ -63,6 +65,29 @@ std::array<double, 3> three(const std::vector<double>& v, const char* what) {
 }  // namespace
 
 void bind_device(py::module_& m) {
+  py::class_<device::SwayMotion>(m, "SwayMotion",
+                                 "FLANGE swaying from rest and back about `centre`: along `direction` and about `axis` "
+                                 "(LAB), both on -cos(2 pi f t)/2, peaking at the given speeds")
+      .def(py::init([](const Array& centre, const Array& direction, double peak_speed_mm_s, const Array& axis,
+                       double peak_rate_rad_s, double frequency_hz) {
+             device::SwayMotion s;
+             s.centre = Pose<Lab, Flange>::from_matrix(matrix4_of(centre, "centre"));
+             s.direction = vector3(direction, "direction");
+             s.peak_speed_mm_s = peak_speed_mm_s;
+             s.axis = vector3(axis, "axis");
+             s.peak_rate_rad_s = peak_rate_rad_s;
+             s.frequency_hz = frequency_hz;
+             s.at(0);  // refuses a zero direction, axis or frequency now, by name
+             return s;
+           }),
+           py::arg("centre"), py::arg("direction"), py::arg("peak_speed_mm_s"), py::arg("axis"),
+           py::arg("peak_rate_rad_s"), py::arg("frequency_hz") = 1.0)
+      .def("at", [](const device::SwayMotion& s, double t_s) {
+             const device::FlangeState f = s.at(t_s);
+             return py::make_tuple(matrix4(f.pose.matrix()), Eigen::Vector3d(f.twist.linear_mm_s),
+                                   Eigen::Vector3d(f.twist.angular_rad_s));
+           }, py::arg("t_s"), "(FLANGE in LAB 4 x 4, origin velocity mm/s, angular velocity rad/s) at t seconds");
+
   py::class_<HeadClient>(m, "HeadClient", "The head over its serial protocol: degrees in and out")
       .def(py::init([](const std::string& port, uint16_t telemetry_hz) {
              py::gil_scoped_release unlocked;
@@ -121,6 +146,38 @@ void bind_device(py::module_& m) {
       .def("stop_recording", [](HeadClient& h) { return recording_dict(h.stop_recording()); },
            "every telemetry frame since start_recording(): host_time_us (N,), position_deg, velocity_dps, "
            "effort_percent (N, 3)")
+      .def("hold_gaze", [](HeadClient& h, const Array& target_lab, const device::SwayMotion& sway, double duration_s,
+                           bool feed_forward, double stream_hz) {
+             const Point<Lab> target(vector3(target_lab, "target_lab_mm"));
+             device::GazeHoldOptions o;
+             o.feed_forward = feed_forward;
+             o.stream_hz = stream_hz;
+             device::GazeError e;
+             {
+               py::gil_scoped_release u;
+               const HeadGeometry geometry;
+               h.start_recording();
+               double start_us = 0;
+               try {
+                 start_us = device::hold_gaze(h, geometry, target, sway.motion(), duration_s, o);
+               } catch (...) {
+                 h.stop_recording();
+                 throw;
+               }
+               e = device::gaze_error(h.stop_recording(), geometry, Intrinsics(), target, sway.motion(), start_us,
+                                      duration_s);
+             }
+             py::dict d;
+             d["worst_px"] = py::make_tuple(e.worst_left_px(), e.worst_right_px());
+             d["rms_px"] = py::make_tuple(e.rms_left_px(), e.rms_right_px());
+             d["time_s"] = e.time_s;
+             d["left_px"] = e.left_px;
+             d["right_px"] = e.right_px;
+             return d;
+           }, py::arg("target_lab_mm"), py::arg("sway"), py::arg("duration_s"), py::arg("feed_forward") = true,
+           py::arg("stream_hz") = 100.0,
+           "keep both eyes on a LAB point while FLANGE follows `sway` (the simulated arm): saccade there, stream "
+           "angles and gaze-Jacobian rates; each eye's pixel error per telemetry frame, worst and RMS")
       // `with HeadClient(port) as head:` switches the motors off on the way out.
       .def("__enter__", [](py::object self) { return self; })
       .def("__exit__", [](HeadClient& h, py::object, py::object, py::object) {
