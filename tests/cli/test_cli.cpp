@@ -9,37 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_run.hpp"
 #include "headkit/headkit.hpp"
 
 namespace headkit {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-  nlohmann::json json() const { return nlohmann::json::parse(out); }
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun run(const std::string& args) {
-  // ctest runs these tests as parallel processes: each needs its own capture files.
-  static int calls = 0;
-  const std::string stem = ::testing::TempDir() + "/headkit_cli_" + std::to_string(getpid()) + "_" +
-                           std::to_string(++calls);
-  const std::string out = stem + ".out", err = stem + ".err";
-  const std::string cmd = std::string(HEADKIT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  CliRun result{WEXITSTATUS(status), slurp(out), slurp(err)};
-  std::remove(out.c_str());
-  std::remove(err.c_str());
-  return result;
-}
+using cli_test::CliRun;
+using cli_test::run;
 
 void expect_one_line_error(const CliRun& r, const std::string& fragment) {
   EXPECT_NE(r.exit_code, 0);

@@ -14,33 +14,14 @@
 #include <sstream>
 #include <string>
 
+#include "cli_run.hpp"
 #include "device_process.hpp"
 
 namespace {
 
-struct CliResult {
-  int exit_code;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliResult run(const std::string& args) {
-  static int calls = 0;
-  const std::string stem =
-      ::testing::TempDir() + "/headkit_cli_device_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
-  const std::string cmd = std::string(HEADKIT_CLI_PATH) + " " + args + " >" + stem + ".out 2>" + stem + ".err";
-  const int status = std::system(cmd.c_str());
-  CliResult r{WEXITSTATUS(status), slurp(stem + ".out"), slurp(stem + ".err")};
-  std::remove((stem + ".out").c_str());
-  std::remove((stem + ".err").c_str());
-  return r;
-}
+using headkit::cli_test::run;
+using headkit::cli_test::slurp;
+using headkit::cli_test::CliRun;
 
 using headkit::cli::DeviceProcess;
 
@@ -51,7 +32,7 @@ const bool g_defaults = [] {
 
 TEST(CliDevice, StatusPrintsFirmwareProtocolAxesAndFaults) {
   DeviceProcess sim(DeviceProcess::Kind::sim);
-  const CliResult r = run("--port " + sim.port() + " status --json");
+  const CliRun r = run("--port " + sim.port() + " status --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["firmware"], "headkit-fw 0.5.0");
@@ -67,7 +48,7 @@ TEST(CliDevice, StatusPrintsFirmwareProtocolAxesAndFaults) {
 
 TEST(CliDevice, MoveWaitsAndReportsTheFinalAxesAndSettleTime) {
   DeviceProcess sim(DeviceProcess::Kind::sim);
-  const CliResult r = run("--port " + sim.port() + " move 5 -10 10 --wait --json");
+  const CliRun r = run("--port " + sim.port() + " move 5 -10 10 --wait --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["axes"][0]["position_deg"].get<double>(), 5, 0.05);
@@ -77,21 +58,21 @@ TEST(CliDevice, MoveWaitsAndReportsTheFinalAxesAndSettleTime) {
   EXPECT_GT(j["settle_ms"].get<double>(), 20.0);
   EXPECT_LT(j["settle_ms"].get<double>(), 60.0);
   // A second process finds the head where the first left it.
-  const CliResult s = run("--port " + sim.port() + " --json status");
+  const CliRun s = run("--port " + sim.port() + " --json status");
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_NEAR(nlohmann::json::parse(s.out)["axes"][1]["position_deg"].get<double>(), -10, 0.05);
 }
 
 TEST(CliDevice, ATargetBeyondALimitIsRefusedWithOneLine) {
   DeviceProcess sim(DeviceProcess::Kind::sim);
-  const CliResult r = run("--port " + sim.port() + " move 0 0 55 --wait");
+  const CliRun r = run("--port " + sim.port() + " move 0 0 55 --wait");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("az_right target 55 deg is beyond its soft limits [-40, 40]"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
 }
 
 TEST(CliDevice, BadPortsAndAMissingPortAreNamed) {
-  CliResult r = run("status");
+  CliRun r = run("status");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("give --port P"), std::string::npos) << r.err;
   r = run("--port /dev/headkit-no-such-port status");
@@ -100,7 +81,7 @@ TEST(CliDevice, BadPortsAndAMissingPortAreNamed) {
 }
 
 TEST(CliDevice, FixateWithTheHeadPutsThePointAtBothImageCentres) {
-  const CliResult r = run("--sim --json fixate 100 -50 1500");
+  const CliRun r = run("--sim --json fixate 100 -50 1500");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_LT(j["reprojection_px"]["left"].get<double>(), 0.5);  // 0.05 deg is ~0.9 px
@@ -109,33 +90,33 @@ TEST(CliDevice, FixateWithTheHeadPutsThePointAtBothImageCentres) {
     EXPECT_NEAR(j["axes"][a]["position_deg"].get<double>(), j["target_deg"][a].get<double>(), 0.05);
   }
   // Without a head it stays the pure computation it was.
-  const CliResult pure = run("--json fixate 100 -50 1500");
+  const CliRun pure = run("--json fixate 100 -50 1500");
   ASSERT_EQ(pure.exit_code, 0) << pure.err;
   EXPECT_NEAR(nlohmann::json::parse(pure.out)["alt"].get<double>(), j["target_deg"][0].get<double>(), 1e-9);
 }
 
 TEST(CliDevice, FixateALabPointFromTheRobotsLocation) {
-  const CliResult pure = run("--json fixate 700 1500 900 --lab");
+  const CliRun pure = run("--json fixate 700 1500 900 --lab");
   ASSERT_EQ(pure.exit_code, 0) << pure.err;
   const auto p = nlohmann::json::parse(pure.out);
-  const CliResult init = run("--json fixate 700 1500 900 --lab --loc 650 190.13 975 90 -90 0");
+  const CliRun init = run("--json fixate 700 1500 900 --lab --loc 650 190.13 975 90 -90 0");
   EXPECT_NEAR(nlohmann::json::parse(init.out)["alt"].get<double>(), p["alt"].get<double>(), 1e-9);  // INIT is the default
-  const CliResult moved = run("--json fixate 700 1500 900 --lab --loc 650 190.13 1075 90 -90 0");
+  const CliRun moved = run("--json fixate 700 1500 900 --lab --loc 650 190.13 1075 90 -90 0");
   ASSERT_EQ(moved.exit_code, 0) << moved.err;
   EXPECT_GT(std::fabs(nlohmann::json::parse(moved.out)["alt"].get<double>() - p["alt"].get<double>()), 1.0);
-  const CliResult head = run("--sim --json fixate 700 1500 900 --lab");
+  const CliRun head = run("--sim --json fixate 700 1500 900 --lab");
   ASSERT_EQ(head.exit_code, 0) << head.err;
   const auto h = nlohmann::json::parse(head.out);
   EXPECT_NEAR(h["target_deg"][0].get<double>(), p["alt"].get<double>(), 1e-9);
   EXPECT_LT(h["reprojection_px"]["left"].get<double>(), 0.5);
   EXPECT_LT(h["reprojection_px"]["right"].get<double>(), 0.5);
-  const CliResult stray = run("fixate 1 2 3 --loc 1 2 3 4 5 6");
+  const CliRun stray = run("fixate 1 2 3 --loc 1 2 3 4 5 6");
   EXPECT_NE(stray.exit_code, 0);
   EXPECT_NE(stray.err.find("--loc goes with --lab"), std::string::npos) << stray.err;
 }
 
 TEST(CliDevice, LookCentresAPixelInOneEyeThroughTheFirmware) {
-  const CliResult r = run("--sim --json look 300 200 --eye right");
+  const CliRun r = run("--sim --json look 300 200 --eye right");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["axes"][2]["position_deg"].get<double>(), 2.0);  // right of centre: the eye turns right
@@ -146,7 +127,7 @@ TEST(CliDevice, LookCentresAPixelInOneEyeThroughTheFirmware) {
 
 TEST(CliDevice, StopLatchesAnEStopThatEnableClears) {
   DeviceProcess sim(DeviceProcess::Kind::sim);
-  CliResult r = run("--port " + sim.port() + " --json stop");
+  CliRun r = run("--port " + sim.port() + " --json stop");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["axes"][0]["state"], "estop");
@@ -167,7 +148,7 @@ TEST(CliDevice, StopLatchesAnEStopThatEnableClears) {
 }
 
 TEST(CliDevice, PortsListsWhatLibserialportSees) {
-  const CliResult r = run("--json ports");
+  const CliRun r = run("--json ports");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j["ports"].is_array());
@@ -175,14 +156,14 @@ TEST(CliDevice, PortsListsWhatLibserialportSees) {
     EXPECT_TRUE(p["name"].is_string());
     EXPECT_TRUE(p.contains("usb_vid") && p.contains("manufacturer") && p.contains("serial_number"));
   }
-  const CliResult both = run("--port /dev/null --sim status");
+  const CliRun both = run("--port /dev/null --sim status");
   EXPECT_NE(both.exit_code, 0);
   EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
 }
 
 TEST(CliDevice, TelemetryWritesCsvAndJsonLinesAtTheRequestedRate) {
   const std::string csv = ::testing::TempDir() + "/headkit_telemetry_" + std::to_string(getpid()) + ".csv";
-  CliResult r = run("--sim telemetry --rate 200 --seconds 1 --format csv --output " + csv);
+  CliRun r = run("--sim telemetry --rate 200 --seconds 1 --format csv --output " + csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(csv);
   std::string header, line;
@@ -210,11 +191,11 @@ TEST(CliDevice, TrackFollowsPointsFromStdinAndEndsOnTheLast) {
     std::ofstream out(input);
     for (int i = 0; i <= 50; ++i) out << 4.0 * i << " -50 1500\n";  // the last is (200, -50, 1500)
   }
-  CliResult r = run("--sim --json track < " + input);
+  CliRun r = run("--sim --json track < " + input);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["targets"], 51);
-  const CliResult aim = run("--json fixate 200 -50 1500");
+  const CliRun aim = run("--json fixate 200 -50 1500");
   const auto a = nlohmann::json::parse(aim.out);
   EXPECT_NEAR(j["final"][0]["position_deg"].get<double>(), a["alt"].get<double>(), 0.05);
   EXPECT_NEAR(j["final"][1]["position_deg"].get<double>(), a["az_left"].get<double>(), 0.05);
@@ -229,7 +210,7 @@ TEST(CliDevice, TrackFollowsPointsFromStdinAndEndsOnTheLast) {
 }
 
 TEST(CliDevice, FlashSaysClearlyWhatIsMissing) {
-  CliResult r = run("flash /nonexistent/headkit.elf");
+  CliRun r = run("flash /nonexistent/headkit.elf");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("no firmware image at /nonexistent/headkit.elf"), std::string::npos) << r.err;
   // An image that exists, on a machine without a probe (CI): no tool, or no probe, named.
@@ -246,7 +227,7 @@ TEST(CliDevice, FlashSaysClearlyWhatIsMissing) {
 
 TEST(CliDevice, TuneMeasuresTheAxisIdentifiesItAndPlotsIt) {
   const std::string svg = ::testing::TempDir() + "/headkit_tune_" + std::to_string(getpid()) + ".svg";
-  CliResult r = run("--sim --json tune --axis az-right --apply --output " + svg);
+  CliRun r = run("--sim --json tune --axis az-right --apply --output " + svg);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["axis"], "az_right");
@@ -284,7 +265,7 @@ TEST(CliDevice, TuneMeasuresTheAxisIdentifiesItAndPlotsIt) {
 }
 
 TEST(CliDevice, SessionPrintsFixationsGazeHoldAndStereo) {
-  const CliResult r = run("--sim --json session --sway-seconds 1");
+  const CliRun r = run("--sim --json session --sway-seconds 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["device"], "headkit-sim");

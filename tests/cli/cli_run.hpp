@@ -1,0 +1,45 @@
+// Running the headkit CLI from a test: its exit code and what it printed on each stream.
+// ctest runs test programs as parallel processes, so each call captures into files of
+// its own (process id and call number).
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace headkit::cli_test {
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+  nlohmann::json json() const { return nlohmann::json::parse(out); }
+};
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline CliRun run(const std::string& args) {
+  static int calls = 0;
+  const std::string stem = ::testing::TempDir() + "/headkit_cli_" + std::to_string(getpid()) + "_" +
+                           std::to_string(++calls);
+  const std::string out = stem + ".out", err = stem + ".err";
+  const std::string cmd = std::string(HEADKIT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  CliRun result{WEXITSTATUS(status), slurp(out), slurp(err)};
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return result;
+}
+
+}  // namespace headkit::cli_test
