@@ -39,6 +39,8 @@ void add_session_command(CLI::App& app, Context& ctx);
 void add_tune_command(CLI::App& app, Context& ctx);
 // The head named by --port, or the one --sim / --qemu started (once per process).
 std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz);
+// Whether any axis is switched off (the commands that move the head enable it first).
+bool any_disabled(const device::HeadStatus& status);
 // What connect_head() talks to, in words (the simulator started, or the port).
 std::string connected_head_description(const Context& ctx);
 // `fixate` with a head (--port, --sim, --qemu): aim, move, wait, report each eye's error.

@@ -75,17 +75,17 @@ std::string connected_head_description(const Context& ctx) {
   return device ? device->description() : "the head on " + ctx.port;
 }
 
-namespace {
-
-std::unique_ptr<device::HeadClient> connect(const Context& ctx, uint16_t telemetry_hz) {
-  return connect_head(ctx, telemetry_hz);
-}
-
 bool any_disabled(const device::HeadStatus& st) {
   for (const auto& a : st.axes) {
     if (a.state == protocol::AxisState::disabled) return true;
   }
   return false;
+}
+
+namespace {
+
+std::unique_ptr<device::HeadClient> connect(const Context& ctx, uint16_t telemetry_hz) {
+  return connect_head(ctx, telemetry_hz);
 }
 
 Json move_json(const device::MoveResult& r) {
@@ -106,17 +106,16 @@ void fixate_with_head(const Context& ctx, const std::array<double, 3>& p) {
   const HeadAngles aim = fixate(geometry, target);  // throws Unreachable, naming why
   auto head = connect(ctx, 1000);
   if (any_disabled(head->status())) head->enable();
-  head->move_to({rad_to_deg(aim.alt_rad), rad_to_deg(aim.az_left_rad), rad_to_deg(aim.az_right_rad)});
+  head->move_to(device::degrees_of(aim));
   const device::MoveResult r = head->wait_settled(0.05);
   // Where the point lands in each eye at the angles the head reached.
-  const HeadAngles reached{deg_to_rad(r.final.axes[0].position_deg), deg_to_rad(r.final.axes[1].position_deg),
-                           deg_to_rad(r.final.axes[2].position_deg)};
+  const HeadAngles reached = device::radians_of(device::positions_of(r.final));
   const Intrinsics camera;
   const Pixel centre(camera.centre_x_px, camera.centre_y_px);
   const double left_px = (project(camera, cam_pos<Eye::left>(geometry, reached), target) - centre).norm();
   const double right_px = (project(camera, cam_pos<Eye::right>(geometry, reached), target) - centre).norm();
   Json doc = move_json(r);
-  doc["target_deg"] = {rad_to_deg(aim.alt_rad), rad_to_deg(aim.az_left_rad), rad_to_deg(aim.az_right_rad)};
+  doc["target_deg"] = device::degrees_of(aim);
   doc["reprojection_px"] = {{"left", left_px}, {"right", right_px}};
   ctx.emit(doc, move_text(r) + "; the point is " +
                     fixed(left_px, 3) + " px (left) and " + fixed(right_px, 3) + " px (right) from the centres\n");

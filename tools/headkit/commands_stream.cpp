@@ -16,6 +16,7 @@
 #include "headkit/device/head_client.hpp"
 #include "headkit/error.hpp"
 #include "headkit/headkit.hpp"
+#include "headkit/protocol/units.hpp"
 
 namespace headkit::cli {
 namespace {
@@ -37,8 +38,8 @@ std::string csv_row(const device::TelemetrySample& s) {
   r << s.host_time_us;
   const auto& t = s.telemetry;
   for (int a = 0; a < 3; ++a) {
-    r << "," << device::deg_of_steps(t.position[a]) << "," << t.velocity[a] * 360.0 / 4096.0 << ","
-      << t.following_error[a] * 360.0 / 1048576.0 << "," << int(t.effort[a]) << ","
+    r << "," << device::deg_of_steps(t.position[a]) << "," << protocol::dps_of_telemetry_velocity(t.velocity[a]) << ","
+      << protocol::deg_of_following_error(t.following_error[a]) << "," << int(t.effort[a]) << ","
       << protocol::axis_state_name(t.state[a]);
   }
   r << "," << t.faults << "," << int(t.rx_errors) << "\n";
@@ -51,8 +52,8 @@ Json sample_json(const device::TelemetrySample& s) {
     const auto& t = s.telemetry;
     axes.push_back({{"name", protocol::kAxisNames[a]},
                     {"position_deg", device::deg_of_steps(t.position[a])},
-                    {"velocity_dps", t.velocity[a] * 360.0 / 4096.0},
-                    {"following_error_deg", t.following_error[a] * 360.0 / 1048576.0},
+                    {"velocity_dps", protocol::dps_of_telemetry_velocity(t.velocity[a])},
+                    {"following_error_deg", protocol::deg_of_following_error(t.following_error[a])},
                     {"effort_percent", t.effort[a]},
                     {"state", protocol::axis_state_name(t.state[a])}});
   }
@@ -130,7 +131,7 @@ void add_stream_commands(CLI::App& app, Context& ctx) {
     cmd->add_option("--eye", args->eye, "left | right (with --pixels)")->check(CLI::IsMember({"left", "right"}));
     cmd->callback([&ctx, args] {
       auto head = connect_head(ctx, 200);
-      if (head->status().axes[0].state == protocol::AxisState::disabled) head->enable();
+      if (any_disabled(head->status())) head->enable();
       const HeadGeometry geometry;
       std::string line;
       int line_number = 0, followed = 0;
@@ -153,9 +154,7 @@ void add_stream_commands(CLI::App& app, Context& ctx) {
         if (args->pixels) {
           head->look(args->eye == "left" ? Eye::left : Eye::right, v[0], v[1]);
         } else {
-          const HeadAngles a = fixate(geometry, Point<Flange>(v[0], v[1], v[2]));
-          const device::AxisAngles_deg target{rad_to_deg(a.alt_rad), rad_to_deg(a.az_left_rad),
-                                              rad_to_deg(a.az_right_rad)};
+          const device::AxisAngles_deg target = device::degrees_of(fixate(geometry, Point<Flange>(v[0], v[1], v[2])));
           const double now = static_cast<double>(head->session().host_time_us());
           // Velocity from the previous target, so the firmware follows between lines.
           device::AxisAngles_deg velocity{0, 0, 0};

@@ -9,12 +9,9 @@
 namespace headkit::cli {
 namespace {
 
-device::AxisAngles_deg degrees_of(const HeadAngles& a) {
-  return {rad_to_deg(a.alt_rad), rad_to_deg(a.az_left_rad), rad_to_deg(a.az_right_rad)};
-}
-HeadAngles radians_of(const device::AxisAngles_deg& d) {
-  return {deg_to_rad(d[0]), deg_to_rad(d[1]), deg_to_rad(d[2])};
-}
+using device::degrees_of;
+using device::positions_of;
+using device::radians_of;
 
 Pixel detected(const Pixel& p, double resolution_px) {
   return Pixel(std::round(p.x() / resolution_px) * resolution_px, std::round(p.y() / resolution_px) * resolution_px);
@@ -46,10 +43,6 @@ FixationFigure measure(const HeadGeometry& geometry, const Pose<Lab, Flange>& fl
   const Eigen::Vector3d gaze = (target.vector() - flange.origin().vector()).normalized();
   f.depth_sd_mm = std::sqrt(gaze.dot(s.covariance_mm2 * gaze));
   return f;
-}
-
-device::AxisAngles_deg positions_of(const device::HeadStatus& st) {
-  return {st.axes[0].position_deg, st.axes[1].position_deg, st.axes[2].position_deg};
 }
 
 }  // namespace

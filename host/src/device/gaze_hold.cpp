@@ -14,10 +14,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-AxisAngles_deg degrees_of(const HeadAngles& a) {
-  return {rad_to_deg(a.alt_rad), rad_to_deg(a.az_left_rad), rad_to_deg(a.az_right_rad)};
-}
-
 double worst(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
 double rms(const std::vector<double>& v) {
   if (v.empty()) return NAN;
@@ -80,21 +76,25 @@ double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab
   return start_us;
 }
 
+EyeOffsets off_centre_px(const HeadGeometry& geometry, const Intrinsics& camera, const Pose<Lab, Flange>& flange,
+                         const HeadAngles& angles, const Point<Lab>& point) {
+  const Pixel centre(camera.centre_x_px, camera.centre_y_px);
+  return {(project(camera, flange * cam_pos<Eye::left>(geometry, angles), point) - centre).norm(),
+          (project(camera, flange * cam_pos<Eye::right>(geometry, angles), point) - centre).norm()};
+}
+
 GazeError gaze_error(const std::vector<TelemetrySample>& samples, const HeadGeometry& geometry,
                      const Intrinsics& camera, const Point<Lab>& target, const FlangeMotion& motion,
                      double start_host_us, double duration_s) {
   GazeError e;
-  const Pixel centre(camera.centre_x_px, camera.centre_y_px);
   for (const TelemetrySample& s : samples) {
     const double t_s = (s.host_time_us - start_host_us) * 1e-6;
     if (t_s < 0 || t_s > duration_s) continue;
-    const HeadAngles reached{deg_to_rad(deg_of_steps(s.telemetry.position[0])),
-                             deg_to_rad(deg_of_steps(s.telemetry.position[1])),
-                             deg_to_rad(deg_of_steps(s.telemetry.position[2]))};
-    const Pose<Lab, Flange> flange = motion(t_s).pose;
+    const EyeOffsets off =
+        off_centre_px(geometry, camera, motion(t_s).pose, radians_of(positions_of(s.telemetry)), target);
     e.time_s.push_back(t_s);
-    e.left_px.push_back((project(camera, flange * cam_pos<Eye::left>(geometry, reached), target) - centre).norm());
-    e.right_px.push_back((project(camera, flange * cam_pos<Eye::right>(geometry, reached), target) - centre).norm());
+    e.left_px.push_back(off.left_px);
+    e.right_px.push_back(off.right_px);
   }
   return e;
 }

@@ -14,6 +14,17 @@ using namespace protocol;
 int32_t steps_of_deg(double deg) { return protocol::steps_of_deg(deg); }
 double deg_of_steps(int32_t steps) { return protocol::deg_of_steps(steps); }
 
+AxisAngles_deg degrees_of(const HeadAngles& a) {
+  return {rad_to_deg(a.alt_rad), rad_to_deg(a.az_left_rad), rad_to_deg(a.az_right_rad)};
+}
+HeadAngles radians_of(const AxisAngles_deg& d) { return {deg_to_rad(d[0]), deg_to_rad(d[1]), deg_to_rad(d[2])}; }
+AxisAngles_deg positions_of(const HeadStatus& st) {
+  return {st.axes[0].position_deg, st.axes[1].position_deg, st.axes[2].position_deg};
+}
+AxisAngles_deg positions_of(const protocol::Telemetry& t) {
+  return {deg_of_steps(t.position[0]), deg_of_steps(t.position[1]), deg_of_steps(t.position[2])};
+}
+
 std::unique_ptr<HeadClient> HeadClient::open(const std::string& port, uint16_t telemetry_hz,
                                              const SessionOptions& options) {
   return std::make_unique<HeadClient>(Session::open(port, options), telemetry_hz);

@@ -7,6 +7,7 @@
 //
 // Exits 0 when every figure is within bounds: fixation within 1 px of both centres,
 // tracking within 2 px, triangulation within 2 mm.
+#include <headkit/device/gaze_hold.hpp>
 #include <headkit/device/head_client.hpp>
 #include <headkit/headkit.hpp>
 
@@ -19,22 +20,13 @@ using namespace headkit;
 
 namespace {
 
-device::AxisAngles_deg degrees(const HeadAngles& a) {
-  return {rad_to_deg(a.alt_rad), rad_to_deg(a.az_left_rad), rad_to_deg(a.az_right_rad)};
-}
-
-HeadAngles reached(const device::HeadStatus& st) {
-  return {deg_to_rad(st.axes[0].position_deg), deg_to_rad(st.axes[1].position_deg),
-          deg_to_rad(st.axes[2].position_deg)};
-}
+using device::degrees_of;
+using device::positions_of;
+using device::radians_of;
 
 // Where a LAB point lands in each eye, px from the image centre, at the given angles.
-std::pair<double, double> off_centre_px(const RobotConfig& robot, const HeadAngles& angles, const Point<Lab>& p) {
-  const Intrinsics camera;
-  const Pixel centre(camera.centre_x_px, camera.centre_y_px);
-  const HeadGeometry& g = robot.head().geometry();
-  return {(project(camera, robot.flange_in_lab() * cam_pos<Eye::left>(g, angles), p) - centre).norm(),
-          (project(camera, robot.flange_in_lab() * cam_pos<Eye::right>(g, angles), p) - centre).norm()};
+device::EyeOffsets off_centre_px(const RobotConfig& robot, const HeadAngles& angles, const Point<Lab>& p) {
+  return device::off_centre_px(robot.head().geometry(), Intrinsics(), robot.flange_in_lab(), angles, p);
 }
 
 }  // namespace
@@ -52,9 +44,9 @@ int main(int argc, char** argv) {
 
     // 1. Fixate.
     const Point<Lab> target(700, 1500, 900);
-    head->move_to(degrees(fixate(geometry, robot.lab_in_flange() * target)));
+    head->move_to(degrees_of(fixate(geometry, robot.lab_in_flange() * target)));
     const device::MoveResult moved = head->wait_settled(0.05);
-    const auto [left_px, right_px] = off_centre_px(robot, reached(moved.final), target);
+    const auto [left_px, right_px] = off_centre_px(robot, radians_of(positions_of(moved.final)), target);
     std::printf("fixated (700, 1500, 900) in %.1f ms: %.3f px (left), %.3f px (right) from the centres\n",
                 moved.settle_ms, left_px, right_px);
 
@@ -63,7 +55,7 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d start(550, 1500, 900), velocity_mm_s(300, 0, 50);
     auto point_at = [&](double t_s) { return Point<Lab>(start + velocity_mm_s * t_s); };
     const Eigen::Vector3d velocity_in_flange = robot.lab_in_flange().rotation() * velocity_mm_s;
-    head->move_to(degrees(fixate(geometry, robot.lab_in_flange() * point_at(0))));
+    head->move_to(degrees_of(fixate(geometry, robot.lab_in_flange() * point_at(0))));
     head->wait_settled(0.05);
     head->start_recording();
     const double t0_us = static_cast<double>(head->session().host_time_us()) + 10000;
@@ -73,7 +65,7 @@ int main(int argc, char** argv) {
       if (t_s > 1.0) break;
       const Point<Flange> p = robot.lab_in_flange() * point_at(t_s);
       const Eigen::Vector3d rates = fixation_jacobian(geometry, p) * velocity_in_flange;
-      head->track(degrees(fixate(geometry, p)),
+      head->track(degrees_of(fixate(geometry, p)),
                   {rad_to_deg(rates(0)), rad_to_deg(rates(1)), rad_to_deg(rates(2))}, t0_us + t_s * 1e6);
       std::this_thread::sleep_until(next);
     }
@@ -82,10 +74,7 @@ int main(int argc, char** argv) {
     for (const auto& s : head->stop_recording()) {
       const double t_s = (s.host_time_us - t0_us) * 1e-6;
       if (t_s < 0.1 || t_s > 1.0) continue;  // after the pursuit has picked the point up
-      const HeadAngles a{deg_to_rad(device::deg_of_steps(s.telemetry.position[0])),
-                         deg_to_rad(device::deg_of_steps(s.telemetry.position[1])),
-                         deg_to_rad(device::deg_of_steps(s.telemetry.position[2]))};
-      const auto [l, r] = off_centre_px(robot, a, point_at(t_s));
+      const auto [l, r] = off_centre_px(robot, radians_of(positions_of(s.telemetry)), point_at(t_s));
       worst_track_px = std::max({worst_track_px, l, r});
       ++frames;
     }
@@ -94,8 +83,8 @@ int main(int argc, char** argv) {
 
     // 3. Triangulate the point where the tracking left it, from its two pixels.
     const Point<Lab> last = point_at(1.0);
-    head->move_to(degrees(fixate(geometry, robot.lab_in_flange() * last)));
-    const HeadAngles now = reached(head->wait_settled(0.05).final);
+    head->move_to(degrees_of(fixate(geometry, robot.lab_in_flange() * last)));
+    const HeadAngles now = radians_of(positions_of(head->wait_settled(0.05).final));
     const Intrinsics camera;
     const Pixel left = project(camera, robot.flange_in_lab() * cam_pos<Eye::left>(geometry, now), last);
     const Pixel right = project(camera, robot.flange_in_lab() * cam_pos<Eye::right>(geometry, now), last);

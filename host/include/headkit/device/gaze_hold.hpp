@@ -58,6 +58,14 @@ struct GazeHoldOptions {
 double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab>& target, const FlangeMotion& motion,
                  double duration_s, const GazeHoldOptions& options = {});
 
+// How far a LAB point lies from each image centre (px) with the head at `angles` and
+// FLANGE at `flange`.
+struct EyeOffsets {
+  double left_px, right_px;
+};
+EyeOffsets off_centre_px(const HeadGeometry& geometry, const Intrinsics& camera, const Pose<Lab, Flange>& flange,
+                         const HeadAngles& angles, const Point<Lab>& point);
+
 // How far the point lay from each image centre in each telemetry frame of the motion.
 struct GazeError {
   std::vector<double> time_s, left_px, right_px;

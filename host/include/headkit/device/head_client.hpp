@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "headkit/device/session.hpp"
+#include "headkit/head_geometry.hpp"
 #include "headkit/shared/eye.hpp"
 #include "headkit/protocol/head_state.hpp"
 
@@ -54,6 +55,13 @@ struct MoveResult {
 // Joint angle <-> the wire's binary-angle steps.
 int32_t steps_of_deg(double deg);
 double deg_of_steps(int32_t steps);
+
+// The library's head angles (radians) <-> the device's axes (degrees: alt, az_left, az_right).
+AxisAngles_deg degrees_of(const HeadAngles& angles);
+HeadAngles radians_of(const AxisAngles_deg& angles_deg);
+// Where the axes are: a status's positions, or a telemetry frame's encoder angles.
+AxisAngles_deg positions_of(const HeadStatus& status);
+AxisAngles_deg positions_of(const protocol::Telemetry& telemetry);
 
 class HeadClient {
  public:
