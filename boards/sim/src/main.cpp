@@ -1,7 +1,7 @@
 // headkit-sim: the simulated head in real time, serving the protocol on a pseudo-terminal.
 // The first line on stdout is `port: /dev/pts/N`; point a host session at it. Runs until
-// SIGINT/SIGTERM. Every millisecond of wall time it takes what the host sent, runs the
-// control ticks that are due and writes what the firmware sent.
+// SIGINT/SIGTERM. Every millisecond of wall time it runs the control ticks that are due,
+// then takes what the host sent and writes what the firmware sent.
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
@@ -90,11 +90,6 @@ int main(int argc, char** argv) {
     if (next.tv_nsec >= 1000000000) next.tv_nsec -= 1000000000, ++next.tv_sec;
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
 
-    for (;;) {
-      const ssize_t n = read(master, buffer, sizeof buffer);
-      if (n <= 0) break;
-      head.receive(buffer, static_cast<std::size_t>(n));
-    }
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
     const double elapsed_s = static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec) - start_s;
@@ -111,6 +106,15 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "headkit-sim: encoder of axis %ld frozen at %.3f s\n", freeze_axis, head.time_s());
         freeze_axis = -1;
       }
+    }
+    // What the host sent meanwhile goes in after the due ticks, at the present: the
+    // firmware then stamps its replies with the time they are really made, not up to a
+    // loop period (or a stall) earlier, which the host's clock sync saw as a millisecond
+    // of jitter; and a streamed target never arrives before the instant it was sent at.
+    for (;;) {
+      const ssize_t n = read(master, buffer, sizeof buffer);
+      if (n <= 0) break;
+      head.receive(buffer, static_cast<std::size_t>(n));
     }
     const std::vector<uint8_t> out = head.take_transmitted();
     std::size_t sent = 0;

@@ -29,7 +29,34 @@ void ClockSync::add(int64_t host_sent_us, uint32_t mcu_stamp_24, int64_t host_re
   if (rtt < 0) return;
   samples_.push_back({0.5 * static_cast<double>(host_sent_us + host_received_us), static_cast<double>(mcu), rtt});
   while (samples_.size() > window_) samples_.pop_front();
+  const double now = static_cast<double>(host_received_us);
+  const bool was_fitted = fitted_;
+  const double mapped_before = was_fitted ? mcu_at(now) : 0.0;
+  if (!was_fitted) first_received_us_ = now;
   fit();
+  // Keep the mapping where it was at this instant and let it slew onto the new fit.
+  const double jump = was_fitted ? mapped_before - fitted_mcu_at(now) : 0.0;
+  const bool locked = now - first_received_us_ >= kLockAfter_us;
+  correction_us_ = (locked && std::abs(jump) <= kStepBeyond_us) ? jump : 0.0;
+  correction_from_us_ = now;
+}
+
+double ClockSync::correction_at(double host_us) const {
+  if (host_us <= correction_from_us_) return correction_us_;
+  const double left = std::abs(correction_us_) - kSlewRate * (host_us - correction_from_us_);
+  return left <= 0 ? 0.0 : std::copysign(left, correction_us_);
+}
+
+double ClockSync::mcu_at(double host_us) const { return fitted_mcu_at(host_us) + correction_at(host_us); }
+
+double ClockSync::host_at(double mcu_us) const {
+  // The mapping is three lines: the fit shifted by the whole correction (before the slew
+  // began), the slew, the fit (after it ended); each increasing, so invert piecewise.
+  const double slew_ends_us = correction_from_us_ + std::abs(correction_us_) / kSlewRate;
+  if (mcu_us <= mcu_at(correction_from_us_)) return (mcu_us - offset_ - correction_us_) / rate_;
+  if (mcu_us >= mcu_at(slew_ends_us)) return (mcu_us - offset_) / rate_;
+  const double slope = rate_ - std::copysign(kSlewRate, correction_us_);
+  return correction_from_us_ + (mcu_us - mcu_at(correction_from_us_)) / slope;
 }
 
 void ClockSync::fit() {
@@ -70,7 +97,7 @@ void ClockSync::fit() {
 
 double ClockSync::host_time_of_stamp(uint32_t stamp_24, int64_t host_now_us) const {
   // The unwrapped MCU time nearest to what the MCU clock reads now.
-  const double mcu_now = mcu_at(host_now_us);
+  const double mcu_now = mcu_at(static_cast<double>(host_now_us));
   const double base = std::floor(mcu_now / static_cast<double>(kWrap)) * static_cast<double>(kWrap);
   double candidate = base + static_cast<double>(stamp_24 & (kWrap - 1));
   if (candidate - mcu_now > kWrap / 2) candidate -= kWrap;

@@ -3,6 +3,13 @@
 // best, so only those near the minimum round trip of a recent window enter a least-squares
 // line MCU = offset + rate * host, which then maps either way ("apply at MCU time T",
 // telemetry timestamps). The MCU's 24-bit microsecond stamps are unwrapped first.
+//
+// The mapping is never stepped once the clock is locked (the first half second of
+// exchanges): when a quicker exchange moves the fit, the mapping slews onto it at 0.5 %
+// (5 us per ms), as NTP slews a system clock. Everything stamped through it (streamed
+// targets, telemetry times) then stays continuous: a millisecond step would be a step
+// of the eyes' reference mid-pursuit, 1.7 px at 100 deg/s. Jumps beyond 20 ms (a restarted
+// MCU) are stepped.
 #pragma once
 
 #include <cstddef>
@@ -18,14 +25,21 @@ class ClockSync {
   // One exchange: host clock (us) at send and at receive; the MCU's 24-bit stamp.
   void add(int64_t host_sent_us, uint32_t mcu_stamp_24, int64_t host_received_us);
 
-  // MCU time (unwrapped us) at a host time, and back. Valid once ready().
-  double mcu_at(int64_t host_us) const { return offset_ + rate_ * static_cast<double>(host_us); }
-  double host_at(double mcu_us) const { return (mcu_us - offset_) / rate_; }
+  // MCU time (unwrapped us) at a host time, and back: continuous and increasing in
+  // host time. Valid once ready().
+  double mcu_at(double host_us) const;
+  double host_at(double mcu_us) const;
   // An MCU 24-bit stamp (e.g. on telemetry) as host time, taking the unwrap nearest now.
   double host_time_of_stamp(uint32_t mcu_stamp_24, int64_t host_now_us) const;
 
   bool ready() const { return fitted_; }
   double rate() const { return rate_; }
+  // How far the mapping still is from the fit at a host time (us; 0 once slewed onto it).
+  double slew_remaining_us(double host_us) const { return correction_at(host_us); }
+
+  static constexpr double kSlewRate = 0.005;
+  static constexpr double kStepBeyond_us = 20000;
+  static constexpr double kLockAfter_us = 500000;
   double min_rtt_us() const { return min_rtt_us_; }
   std::size_t samples() const { return samples_.size(); }
 
@@ -35,6 +49,8 @@ class ClockSync {
   };
   int64_t unwrap(uint32_t stamp_24);
   void fit();
+  double fitted_mcu_at(double host_us) const { return offset_ + rate_ * host_us; }
+  double correction_at(double host_us) const;
 
   std::size_t window_;
   double margin_us_;
@@ -42,7 +58,11 @@ class ClockSync {
   bool has_last_ = false;
   int64_t last_mcu_us_ = 0;
   bool fitted_ = false;
-  double offset_ = 0, rate_ = 1, min_rtt_us_ = 0;
+  double offset_ = 0, rate_ = 1, min_rtt_us_ = 0;  // the fit
+  // mapping = fit + correction; the correction is correction_us_ up to host time
+  // correction_from_us_, then shrinks to 0 at kSlewRate.
+  double correction_us_ = 0, correction_from_us_ = 0;
+  double first_received_us_ = 0;
 };
 
 }  // namespace headkit::device
