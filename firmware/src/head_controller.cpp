@@ -145,11 +145,15 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
       break;
     }
     case AxisState::tracking: {
-      if (now_us - a.track_rx_us > config_.pursuit_timeout_ms * 1000u) {
+      // No new target for the timeout, or the last one's instant that long past: the
+      // extrapolation would be a guess, so stop under control.
+      const int32_t since_stamp_us = static_cast<int32_t>(now_us - a.track_t0_us);
+      if (now_us - a.track_rx_us > config_.pursuit_timeout_ms * 1000u ||
+          since_stamp_us > static_cast<int32_t>(config_.pursuit_timeout_ms * 1000u)) {
         start_controlled_stop(a);
         return;
       }
-      const float t = static_cast<float>(static_cast<int32_t>(now_us - a.track_t0_us)) * 1e-6f;
+      const float t = static_cast<float>(since_stamp_us) * 1e-6f;
       // Along the streamed velocity and the acceleration of successive velocities; the
       // acceleration only over the next 20 ms (two updates at 100 Hz), after which it is
       // a guess: then on at the velocity reached.
@@ -346,6 +350,15 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
   const uint32_t t0 = (t.flags & AxisTargets::kHasApplyTime)
                           ? rx_time_us + static_cast<uint32_t>(static_cast<int32_t>((t.apply_at_us - rx_time_us) << 8) >> 8)
                           : rx_time_us;
+  // A pursuit target says where the target is at t0. One that arrives more than the
+  // pursuit timeout from its instant (a link backed up by hundreds of ms) would be
+  // extrapolated that far: refused and reported, so the axes are never sent chasing it.
+  const int32_t lateness_us = static_cast<int32_t>(rx_time_us - t0);
+  const int32_t late_limit_us = static_cast<int32_t>(config_.pursuit_timeout_ms * 1000u);
+  if (pursuit && (lateness_us > late_limit_us || lateness_us < -late_limit_us)) {
+    report(FaultCode::target_late, kAxisCount, lateness_us);  // the whole setpoint
+    return;
+  }
   for (int i = 0; i < kAxisCount; ++i) {
     Axis& a = axes_[i];
     if (!enabled(a)) continue;

@@ -13,4 +13,7 @@ target_compile_definitions(headkit_cli_device_tests PRIVATE HEADKIT_CLI_PATH="$<
   HEADKIT_SIM_DEFAULT="$<TARGET_FILE:headkit-sim>")
 add_dependencies(headkit_cli_device_tests headkit_cli headkit-sim)
 headkit_strict(headkit_cli_device_tests)
-gtest_discover_tests(headkit_cli_device_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+# Each starts headkit-sim in real time and holds it to timing figures (gaze within 2 px,
+# settle times, an identified inertia): alone, as the device tests run, not beside a
+# compile or another simulator (CI once saw 2.2 px so, under ASan on 2 cores).
+gtest_discover_tests(headkit_cli_device_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)

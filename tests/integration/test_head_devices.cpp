@@ -14,8 +14,10 @@
 #include <thread>
 
 #include "head_device_fixture.hpp"
+#include "headkit/device/gaze_hold.hpp"
 #include "headkit/device/head_client.hpp"
 #include "headkit/protocol/units.hpp"
+#include "headkit/robot_state.hpp"
 
 namespace headkit::device {
 namespace {
@@ -153,6 +155,37 @@ TEST_P(HeadDevice, KeepalivesKeepTheClockSyncFedSoTelemetryTimesStayTrue) {
     EXPECT_GT(latency_ms, -2.0);
     EXPECT_LT(latency_ms, 20.0);
   }
+}
+
+TEST_P(HeadDevice, AHostThatFallsBehindGetsLinkBehindNotAGazeFigure) {
+  // Every FLANGE pose takes 150 ms to come (as if the arm's controller answered that
+  // late), so each target reaches the firmware 150 ms after its instant: past the
+  // pursuit timeout. The firmware refuses them (it once chased them to the soft limits);
+  // hold_gaze says so by name instead of returning a gaze that was never held.
+  auto head = connect();
+  head->enable();
+  const RobotConfig robot;  // the PUMA at INIT, as the main job's session
+  SwayMotion sway;
+  sway.centre = robot.flange_in_lab();
+  sway.peak_speed_mm_s = 50;
+  sway.peak_rate_rad_s = 0.1;
+  const device::FlangeMotion slow = [&](double t_s) {
+    if (t_s > 0) std::this_thread::sleep_for(150ms);
+    return sway.at(t_s);
+  };
+  const Point<Lab> point(Eigen::Vector3d(650, 1500, 975));
+  const uint32_t before = head->session().fault_tally(protocol::FaultCode::target_late).count;
+  try {
+    hold_gaze(*head, robot.head().geometry(), point, slow, 0.5);
+    FAIL() << "targets 150 ms late must not pass as a held gaze";
+  } catch (const LinkBehind& e) {
+    EXPECT_NE(std::string(e.what()).find("ms behind"), std::string::npos) << e.what();
+  }
+  const auto late = head->session().fault_tally(protocol::FaultCode::target_late);
+  EXPECT_GT(late.count, before);
+  EXPECT_GT(late.last_detail, 100000);  // us late, as the firmware saw it
+  // And the head was never sent chasing them: it is where the first target put it.
+  for (const auto& a : head->status().axes) EXPECT_NE(a.state, protocol::AxisState::fault);
 }
 
 INSTANTIATE_TEST_SUITE_P(SimAndQemu, HeadDevice, testing::Values(DeviceProcess::Kind::sim, DeviceProcess::Kind::qemu),

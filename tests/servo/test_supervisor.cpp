@@ -240,5 +240,63 @@ TEST(Supervisor, TelemetryWaitsWhileTheSerialPortIsBackedUpAndKeepsItsEvents) {
   EXPECT_GE(d.telemetry.size() - flowing, 19u);
 }
 
+// A link backed up by hundreds of ms (QEMU's UART on a starved host did this) delivers
+// pursuit targets long after their instants. Extrapolating one along its velocity for that
+// long once sent the axes to their soft limits; now it is refused and reported, and
+// tracking stops under control once the last target's instant is a timeout old.
+TEST(Supervisor, APursuitTargetFarFromItsInstantIsRefusedNeverChased) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  d.run_ms(10);
+  const uint32_t timeout_us = d.head.core().config().pursuit_timeout_ms * 1000u;
+  auto pursue = [&](double position_deg, double velocity_dps, int32_t stamp_offset_us) {
+    AxisTargets s;
+    s.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
+    s.apply_at_us = (d.head.now_us() + static_cast<uint32_t>(stamp_offset_us)) & 0xFFFFFFu;
+    s.angle[1] = steps_of_deg(position_deg);
+    s.velocity[1] = protocol::steps_per_ms_of_dps(velocity_dps);
+    d.setpoint(s);
+  };
+  // On time: tracked.
+  for (int ms = 0; ms < 50; ms += 10) {
+    pursue(0.2 * ms * 1e-3 * 100.0, 20.0, 0);
+    d.run_ms(10);
+  }
+  ASSERT_EQ(d.head.core().state(1), AxisState::tracking);
+  const double before_deg = deg_of_rad(d.head.core().position_rad(1));
+  // 300 ms late, at 100 deg/s: extrapolated it would be 30 deg away. Refused, reported with
+  // its lateness, not followed.
+  d.faults.clear();
+  pursue(before_deg, 100.0, -300000);
+  d.run_ms(1);
+  ASSERT_TRUE(has_fault(d, FaultCode::target_late));
+  EXPECT_NEAR(d.faults.back().detail, 300000, 1000);
+  EXPECT_EQ(d.faults.back().axis, 3);  // the whole setpoint
+  // As far in the future: refused too.
+  d.faults.clear();
+  pursue(before_deg, 100.0, 300000);
+  d.run_ms(1);
+  EXPECT_TRUE(has_fault(d, FaultCode::target_late));
+  // No valid target since: a controlled stop within the timeout, near where it was.
+  d.run_ms(timeout_us * 1e-3 + 60);
+  EXPECT_EQ(d.head.core().state(1), AxisState::holding);
+  EXPECT_LT(std::fabs(deg_of_rad(d.head.core().position_rad(1)) - before_deg), 5.0);
+
+  // Late but within the timeout (90 ms): accepted, then given up once its instant is a
+  // timeout old (10 ms later), not extrapolated for as long as targets keep not coming.
+  for (int ms = 0; ms < 50; ms += 10) {
+    pursue(before_deg, 0.0, 0);
+    d.run_ms(10);
+  }
+  ASSERT_EQ(d.head.core().state(1), AxisState::tracking);
+  d.faults.clear();
+  pursue(before_deg + 9.0, 100.0, -90000);  // says: at before+18 deg now, moving on
+  d.run_ms(5);
+  EXPECT_FALSE(has_fault(d, FaultCode::target_late));
+  d.run_ms(15);
+  EXPECT_NE(d.head.core().state(1), AxisState::tracking);
+}
+
 }  // namespace
 }  // namespace headkit::servo_test

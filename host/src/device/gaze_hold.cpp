@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <thread>
 
 #include "headkit/aiming.hpp"
@@ -53,6 +54,7 @@ double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab
   head.move_to(degrees_of(aim_at(0)));
   head.wait_settled(0.02);
 
+  const uint32_t late_before = head.session().fault_tally(protocol::FaultCode::target_late).count;
   const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / options.stream_hz));
   const double start_us = static_cast<double>(head.session().host_time_us()) + 20000.0;
   auto next = std::chrono::steady_clock::now();
@@ -67,11 +69,21 @@ double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab
       const HeadRates r = gaze_holding_rates(geometry, flange.pose, target, flange.twist);
       rates_dps = {rad_to_deg(r.alt_rad_s), rad_to_deg(r.az_left_rad_s), rad_to_deg(r.az_right_rad_s)};
     }
-    // Stamped with the instant it holds for: the firmware extrapolates from there along
-    // the rates, so the link's latency and jitter drop out.
-    head.track(degrees_of(angles), rates_dps, start_us + t_s * 1e6);
+    // Stamped with the instant it holds for (during the motion that is t_s; before and
+    // after it, at rest, now): the firmware extrapolates from there along the rates, so
+    // the link's latency and jitter drop out.
+    head.track(degrees_of(angles), rates_dps, now_us);
     next += period;
     std::this_thread::sleep_until(next);
+  }
+  // Refusals still on their way back arrive within a round trip; wait for one.
+  head.session().command(protocol::Ping{});
+  const Session::FaultTally late = head.session().fault_tally(protocol::FaultCode::target_late);
+  if (late.count != late_before) {
+    throw LinkBehind("hold_gaze: the link to the head ran " + std::to_string(late.last_detail / 1000) +
+                     " ms behind: the firmware refused " + std::to_string(late.count - late_before) +
+                     " streamed targets as too late to follow, so the gaze was not held (lower the stream "
+                     "rate or the host's load)");
   }
   return start_us;
 }

@@ -280,6 +280,10 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
       if (decode_payload(payload, size, r) != DecodeError::none) return;
       if (fault_reports_.size() >= 256) fault_reports_.erase(fault_reports_.begin());
       fault_reports_.push_back(r);
+      if (r.code < kFaultCodeCount) {
+        ++fault_tallies_[r.code].count;
+        fault_tallies_[r.code].last_detail = r.detail;
+      }
       return;
     }
     default:
@@ -316,6 +320,12 @@ std::vector<FaultReport> Session::take_fault_reports() {
   std::vector<FaultReport> out;
   out.swap(fault_reports_);
   return out;
+}
+
+Session::FaultTally Session::fault_tally(FaultCode code) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto c = static_cast<uint8_t>(code);
+  return c < kFaultCodeCount ? fault_tallies_[c] : FaultTally{};
 }
 
 uint32_t Session::telemetry_received() const {

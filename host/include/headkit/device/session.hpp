@@ -19,6 +19,7 @@
 #include "headkit/device/clock_sync.hpp"
 #include "headkit/device/transport.hpp"
 #include "headkit/protocol/frame.hpp"
+#include "headkit/protocol/head_state.hpp"
 #include "headkit/protocol/messages.hpp"
 #include "headkit/protocol/reliability.hpp"
 
@@ -36,6 +37,13 @@ class CommandRefused : public Error {
 
 // No answer within the timeout, retransmissions included.
 class DeviceTimeout : public Error {
+ public:
+  using Error::Error;
+};
+
+// The link ran so far behind that the firmware refused streamed targets as too late to
+// follow (FaultCode::target_late): what was measured over it says nothing of the head.
+class LinkBehind : public Error {
  public:
   using Error::Error;
 };
@@ -97,6 +105,13 @@ class Session {
   protocol::Stats request_stats();
   // The fault reports received since the last call (oldest first; at most 256 kept).
   std::vector<protocol::FaultReport> take_fault_reports();
+  // How many reports of a code arrived since the session opened, and the last one's
+  // detail (taken or not): for watching one kind across a stretch of work.
+  struct FaultTally {
+    uint32_t count = 0;
+    int32_t last_detail = 0;
+  };
+  FaultTally fault_tally(protocol::FaultCode code) const;
 
   ClockSync clock() const;
   // The session's own clock (us since it opened): the time base of telemetry handlers and
@@ -153,6 +168,7 @@ class Session {
   protocol::LossCounter telemetry_loss_;
   protocol::Stats stats_;
   std::vector<protocol::FaultReport> fault_reports_;
+  FaultTally fault_tallies_[protocol::kFaultCodeCount];
   TelemetryHandler telemetry_handler_;
   std::atomic<uint16_t> setpoint_sequence_{0};
   uint32_t session_nonce_ = 0;

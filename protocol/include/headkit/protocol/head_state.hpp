@@ -42,8 +42,9 @@ enum class FaultCode : uint8_t {
   watchdog = 4,         // the host went quiet: controlled stop
   estop = 5,            // emergency stop (input or command)
   overrun = 6,          // a control tick ran past its period
+  target_late = 7,      // a pursuit target stamped too far from when it arrived was refused (event only)
 };
-inline constexpr int kFaultCodeCount = 7;
+inline constexpr int kFaultCodeCount = 8;
 
 constexpr uint16_t fault_bit(FaultCode c) { return static_cast<uint16_t>(1u << static_cast<uint8_t>(c)); }
 
@@ -56,6 +57,7 @@ constexpr const char* fault_name(uint8_t code) {
     case 4: return "watchdog";
     case 5: return "estop";
     case 6: return "overrun";
+    case 7: return "target_late";
     default: return "unknown";
   }
 }
