@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <thread>
 
 #include "headkit/firmware/gearmotor.hpp"
@@ -53,6 +54,7 @@ SineRun pursue_sine(device::HeadClient& head, int axis, double peak_dps, double 
   run.seconds = seconds;
   run.start_host_us = static_cast<double>(head.session().host_time_us()) + 5000.0;
   head.start_recording();
+  const device::LateTargetWatch late(head.session());
   // Stream at 200 Hz (a fast camera's frame rate), each target stamped with the host
   // time it holds for: the firmware extrapolates with the velocity, so link latency and
   // jitter drop out. (QEMU's UART model takes only some 10-20 kB/s from a pty: 1 kHz of
@@ -71,6 +73,7 @@ SineRun pursue_sine(device::HeadClient& head, int axis, double peak_dps, double 
   }
   run.samples = head.stop_recording();
   home(head);
+  late.check("the sine on " + std::string(protocol::kAxisNames[axis]));  // no figure from a link behind
   return run;
 }
 

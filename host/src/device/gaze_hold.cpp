@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <string>
 #include <thread>
 
 #include "headkit/aiming.hpp"
@@ -54,7 +53,7 @@ double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab
   head.move_to(degrees_of(aim_at(0)));
   head.wait_settled(0.02);
 
-  const uint32_t late_before = head.session().fault_tally(protocol::FaultCode::target_late).count;
+  const LateTargetWatch late(head.session());
   const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / options.stream_hz));
   const double start_us = static_cast<double>(head.session().host_time_us()) + 20000.0;
   auto next = std::chrono::steady_clock::now();
@@ -76,15 +75,7 @@ double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab
     next += period;
     std::this_thread::sleep_until(next);
   }
-  // Refusals still on their way back arrive within a round trip; wait for one.
-  head.session().command(protocol::Ping{});
-  const Session::FaultTally late = head.session().fault_tally(protocol::FaultCode::target_late);
-  if (late.count != late_before) {
-    throw LinkBehind("hold_gaze: the link to the head ran " + std::to_string(late.last_detail / 1000) +
-                     " ms behind: the firmware refused " + std::to_string(late.count - late_before) +
-                     " streamed targets as too late to follow, so the gaze was not held (lower the stream "
-                     "rate or the host's load)");
-  }
+  late.check("hold_gaze");
   return start_us;
 }
 

@@ -328,6 +328,19 @@ Session::FaultTally Session::fault_tally(FaultCode code) const {
   return c < kFaultCodeCount ? fault_tallies_[c] : FaultTally{};
 }
 
+LateTargetWatch::LateTargetWatch(Session& session)
+    : session_(session), late_before_(session.fault_tally(FaultCode::target_late).count) {}
+
+void LateTargetWatch::check(const std::string& what) const {
+  session_.command(Ping{});
+  const Session::FaultTally late = session_.fault_tally(FaultCode::target_late);
+  if (late.count == late_before_) return;
+  throw LinkBehind(what + ": the link to the head ran " + std::to_string(late.last_detail / 1000) +
+                   " ms behind: the firmware refused " + std::to_string(late.count - late_before_) +
+                   " streamed targets as too late to follow, so nothing was measured (lower the stream "
+                   "rate or the host's load)");
+}
+
 uint32_t Session::telemetry_received() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return telemetry_loss_.received();

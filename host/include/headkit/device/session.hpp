@@ -48,6 +48,21 @@ class LinkBehind : public Error {
   using Error::Error;
 };
 
+class Session;
+// Watches a stretch of streaming for targets the firmware refused as late. Made before the
+// stream; check() after it waits a round trip (a ping: refusals still on the way arrive
+// before its ack) and throws LinkBehind, naming `what` and how far behind the link ran,
+// if any were refused since.
+class LateTargetWatch {
+ public:
+  explicit LateTargetWatch(Session& session);
+  void check(const std::string& what) const;
+
+ private:
+  Session& session_;
+  uint32_t late_before_;
+};
+
 const char* nak_reason_name(protocol::NakReason reason);
 
 struct SessionOptions {
