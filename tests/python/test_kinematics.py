@@ -112,5 +112,8 @@ def test_bad_input_is_refused_by_name():
     with pytest.raises(headkit.Unreachable):
         headkit.fixate([0.0, 0.0, 0.0])
     assert issubclass(headkit.Unreachable, headkit.Error)
+    # The device session's errors are catchable by kind too.
+    for kind in (headkit.DeviceTimeout, headkit.DeviceLost, headkit.LinkBehind, headkit.CommandRefused):
+        assert issubclass(kind, headkit.Error)
     with pytest.raises(headkit.InvalidArgument, match="rigid|orthonormal"):
         headkit.ValLocation.of_matrix(np.diag([2.0, 1.0, 1.0, 1.0]))

@@ -12,11 +12,13 @@ import subprocess
 from ._headkit import (  # noqa: F401  (the public API)
     BehindCamera,
     CommandRefused,
+    DeviceLost,
     DeviceTimeout,
     Error,
     HeadClient,
     Intrinsics,
     InvalidArgument,
+    LinkBehind,
     RobotConfig,
     StereoRig,
     StereoStatus,

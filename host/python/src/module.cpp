@@ -14,6 +14,8 @@ PYBIND11_MODULE(_headkit, m) {
   py::register_exception<headkit::Unreachable>(m, "Unreachable", error.ptr());
   py::register_exception<headkit::device::DeviceTimeout>(m, "DeviceTimeout", error.ptr());
   py::register_exception<headkit::device::CommandRefused>(m, "CommandRefused", error.ptr());
+  py::register_exception<headkit::device::DeviceLost>(m, "DeviceLost", error.ptr());
+  py::register_exception<headkit::device::LinkBehind>(m, "LinkBehind", error.ptr());
   headkit::python::bind_kinematics(m);
   headkit::python::bind_vision(m);
   headkit::python::bind_device(m);
