@@ -281,6 +281,11 @@ TEST(CliDevice, SessionPrintsFixationsGazeHoldAndStereo) {
   EXPECT_LE(runs[0]["worst_px"]["left"].get<double>(), 2.0);
   EXPECT_LE(runs[0]["worst_px"]["right"].get<double>(), 2.0);
   EXPECT_FALSE(runs[1]["feed_forward"].get<bool>());
+  for (const auto& run : runs) {  // each frame's MCU stamp, on the host clock, just before it arrived
+    EXPECT_GT(run["telemetry_latency_ms"]["median"].get<double>(), -1.0);
+    EXPECT_LT(run["telemetry_latency_ms"]["median"].get<double>(), 10.0);
+    EXPECT_GE(run["telemetry_latency_ms"]["worst"].get<double>(), run["telemetry_latency_ms"]["median"].get<double>());
+  }
   EXPECT_NEAR(j["gaze_hold"]["peak_flange_rate_dps"].get<double>(), 100.0, 0.5);
   EXPECT_LT(j["after_hold"]["triangulation_error_mm"].get<double>(), 3.0);
 }

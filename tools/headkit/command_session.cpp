@@ -77,14 +77,19 @@ void add_session_command(CLI::App& app, Context& ctx) {
     text << line;
     Json holds = Json::array();
     for (const auto& h : r.holds) {
-      std::snprintf(line, sizeof line, "  %-34s worst %6.2f px (left) %6.2f px (right), RMS %6.2f / %6.2f px, %d frames\n",
+      std::snprintf(line, sizeof line,
+                    "  %-34s worst %6.2f px (left) %6.2f px (right), RMS %6.2f / %6.2f px, %d frames"
+                    " (telemetry %.1f ms late, worst %.1f)\n",
                     h.feed_forward ? "with gaze-Jacobian feed-forward:" : "positions only (no feed-forward):",
-                    h.worst_left_px, h.worst_right_px, h.rms_left_px, h.rms_right_px, h.frames);
+                    h.worst_left_px, h.worst_right_px, h.rms_left_px, h.rms_right_px, h.frames,
+                    h.telemetry_latency_median_ms, h.telemetry_latency_worst_ms);
       text << line;
       holds.push_back({{"feed_forward", h.feed_forward},
                        {"worst_px", {{"left", h.worst_left_px}, {"right", h.worst_right_px}}},
                        {"rms_px", {{"left", h.rms_left_px}, {"right", h.rms_right_px}}},
-                       {"frames", h.frames}});
+                       {"frames", h.frames},
+                       {"telemetry_latency_ms",
+                        {{"median", h.telemetry_latency_median_ms}, {"worst", h.telemetry_latency_worst_ms}}}});
     }
     text << "\n3. the held point triangulated after the sway:\n" << fixation_line(r.after_hold);
     ctx.emit(Json{{"device", device},

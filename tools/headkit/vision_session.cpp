@@ -1,6 +1,6 @@
-#include <cstdio>
 #include "vision_session.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "headkit/aiming.hpp"
@@ -101,20 +101,12 @@ VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSes
     const auto samples = head.stop_recording();
     const device::GazeError e =
         device::gaze_error(samples, geometry, Intrinsics(), held, motion, start_us, options.sway_seconds);
-    if (FILE* f = std::fopen(feed_forward ? "/tmp/hold_ff.txt" : "/tmp/hold_noff.txt", "w")) {
-      for (const auto& s : samples) {
-        const double t_s = (s.host_time_us - start_us) * 1e-6;
-        const HeadAngles aim = fixate(geometry, motion(std::clamp(t_s, 0.0, options.sway_seconds)).pose.inverse() * held);
-        const auto p = degrees_of(radians_of(positions_of(s.telemetry)));
-        std::fprintf(f, "%.4f %.4f | %.3f %.3f %.3f | %.3f %.3f %.3f | st %d %d %d f %d fe %d\n", t_s, (s.received_host_us - s.host_time_us) * 1e-3,
-                     p[0], p[1], p[2], rad_to_deg(aim.alt_rad), rad_to_deg(aim.az_left_rad), rad_to_deg(aim.az_right_rad),
-                     s.telemetry.state[0], s.telemetry.state[1], s.telemetry.state[2], s.telemetry.faults, s.telemetry.following_error[1]);
-      }
-      std::fclose(f);
-    }
     if (e.left_px.empty()) throw device::DeviceTimeout("no telemetry arrived while the arm moved");
+    std::vector<double> latency_ms;
+    for (const auto& s : samples) latency_ms.push_back((s.received_host_us - s.host_time_us) * 1e-3);
+    std::sort(latency_ms.begin(), latency_ms.end());
     report.holds.push_back({feed_forward, e.worst_left_px(), e.worst_right_px(), e.rms_left_px(), e.rms_right_px(),
-                            static_cast<int>(e.left_px.size())});
+                            static_cast<int>(e.left_px.size()), latency_ms[latency_ms.size() / 2], latency_ms.back()});
   }
   // Where the sway ended, at rest: the head holds the point; triangulate it from there.
   const Pose<Lab, Flange> end = options.sway.at(options.sway_seconds).pose;

@@ -27,6 +27,9 @@ struct GazeHoldFigure {
   bool feed_forward;
   double worst_left_px, worst_right_px, rms_left_px, rms_right_px;
   int frames;
+  // How long after its MCU stamp each telemetry frame reached the host (the link's
+  // health: a figure taken over a link tens of ms behind is suspect), median and worst.
+  double telemetry_latency_median_ms, telemetry_latency_worst_ms;
 };
 
 struct VisionSessionOptions {
