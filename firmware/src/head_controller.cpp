@@ -148,8 +148,8 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
       // No new target for the timeout, or the last one's instant that long past: the
       // extrapolation would be a guess, so stop under control.
       const int32_t since_stamp_us = static_cast<int32_t>(now_us - a.track_t0_us);
-      if (now_us - a.track_rx_us > config_.pursuit_timeout_ms * 1000u ||
-          since_stamp_us > static_cast<int32_t>(config_.pursuit_timeout_ms * 1000u)) {
+      const int32_t since_arrival_us = static_cast<int32_t>(now_us - a.track_rx_us);
+      if (since_arrival_us > pursuit_timeout_us() || since_stamp_us > pursuit_timeout_us()) {
         start_controlled_stop(a);
         return;
       }
@@ -354,8 +354,7 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
   // pursuit timeout from its instant (a link backed up by hundreds of ms) would be
   // extrapolated that far: refused and reported, so the axes are never sent chasing it.
   const int32_t lateness_us = static_cast<int32_t>(rx_time_us - t0);
-  const int32_t late_limit_us = static_cast<int32_t>(config_.pursuit_timeout_ms * 1000u);
-  if (pursuit && (lateness_us > late_limit_us || lateness_us < -late_limit_us)) {
+  if (pursuit && (lateness_us > pursuit_timeout_us() || lateness_us < -pursuit_timeout_us())) {
     report(FaultCode::target_late, kAxisCount, lateness_us);  // the whole setpoint
     return;
   }

@@ -74,6 +74,16 @@ class SimDriver {
     setpoint(t);
   }
 
+  // A pursuit target for one axis (the others at 0), stamped stamp_offset_us from now.
+  void pursue(int axis, double position_deg, double velocity_dps, int32_t stamp_offset_us = 0) {
+    AxisTargets t;
+    t.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
+    t.apply_at_us = (head.now_us() + static_cast<uint32_t>(stamp_offset_us)) & 0xFFFFFFu;
+    t.angle[axis] = steps_of_deg(position_deg);
+    t.velocity[axis] = protocol::steps_per_ms_of_dps(velocity_dps);
+    setpoint(t);
+  }
+
   // Decodes what the firmware sent; returns the id of the last reply (ack/nak), or 0.
   uint8_t drain() {
     uint8_t last = 0;

@@ -87,14 +87,7 @@ double pursuit_rms_deg(int axis, double peak_dps, double frequency_hz, int perio
   const double t0 = d.head.time_s();
   for (int ms = 0; ms < 3000; ++ms) {
     const double t = d.head.time_s() - t0;
-    if (ms % period_ms == 0) {
-      AxisTargets s;
-      s.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
-      s.apply_at_us = d.head.now_us();
-      s.angle[axis] = steps_of_deg(amplitude * std::sin(w * t));
-      s.velocity[axis] = protocol::steps_per_ms_of_dps(peak_dps * std::cos(w * t));
-      d.setpoint(s);
-    }
+    if (ms % period_ms == 0) d.pursue(axis, amplitude * std::sin(w * t), peak_dps * std::cos(w * t));
     for (int k = 0; k < 10; ++k) {
       d.head.step();
       const double tk = d.head.time_s() - t0;

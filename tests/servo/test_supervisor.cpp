@@ -251,12 +251,7 @@ TEST(Supervisor, APursuitTargetFarFromItsInstantIsRefusedNeverChased) {
   d.run_ms(10);
   const uint32_t timeout_us = d.head.core().config().pursuit_timeout_ms * 1000u;
   auto pursue = [&](double position_deg, double velocity_dps, int32_t stamp_offset_us) {
-    AxisTargets s;
-    s.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
-    s.apply_at_us = (d.head.now_us() + static_cast<uint32_t>(stamp_offset_us)) & 0xFFFFFFu;
-    s.angle[1] = steps_of_deg(position_deg);
-    s.velocity[1] = protocol::steps_per_ms_of_dps(velocity_dps);
-    d.setpoint(s);
+    d.pursue(1, position_deg, velocity_dps, stamp_offset_us);
   };
   // On time: tracked.
   for (int ms = 0; ms < 50; ms += 10) {

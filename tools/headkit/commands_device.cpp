@@ -84,10 +84,6 @@ bool any_disabled(const device::HeadStatus& st) {
 
 namespace {
 
-std::unique_ptr<device::HeadClient> connect(const Context& ctx, uint16_t telemetry_hz) {
-  return connect_head(ctx, telemetry_hz);
-}
-
 Json move_json(const device::MoveResult& r) {
   Json doc = status_json(r.final);
   doc["settle_ms"] = r.settle_ms;
@@ -104,7 +100,7 @@ void fixate_with_head(const Context& ctx, const std::array<double, 3>& p) {
   const HeadGeometry geometry;
   const Point<Flange> target(p[0], p[1], p[2]);
   const HeadAngles aim = fixate(geometry, target);  // throws Unreachable, naming why
-  auto head = connect(ctx, 1000);
+  auto head = connect_head(ctx, 1000);
   if (any_disabled(head->status())) head->enable();
   head->move_to(device::degrees_of(aim));
   const device::MoveResult r = head->wait_settled(0.05);
@@ -125,7 +121,7 @@ void add_device_commands(CLI::App& app, Context& ctx) {
   {
     auto* cmd = app.add_subcommand("status", "the head's firmware, axes (position, state) and faults (needs --port)");
     cmd->callback([&ctx] {
-      auto head = connect(ctx, 200);
+      auto head = connect_head(ctx, 200);
       const device::HeadStatus st = head->status();
       ctx.emit(status_json(st), status_text(st));
     });
@@ -146,7 +142,7 @@ void add_device_commands(CLI::App& app, Context& ctx) {
     cmd->add_option("--tolerance", args->tolerance_deg, "deg (with --wait)")->check(CLI::PositiveNumber);
     cmd->add_option("--timeout-ms", args->timeout_ms, "give up waiting after this long")->check(CLI::PositiveNumber);
     cmd->callback([&ctx, args] {
-      auto head = connect(ctx, 1000);
+      auto head = connect_head(ctx, 1000);
       if (any_disabled(head->status())) head->enable();
       head->move_to(args->target);
       if (!args->wait) {
@@ -201,7 +197,7 @@ void add_device_commands(CLI::App& app, Context& ctx) {
       auto* cmd = app.add_subcommand(name, help);
       if (takes_axis) cmd->add_option("--axis", args->axes, "all | alt | az-left | az-right");
       cmd->callback([&ctx, args, mask_of, action] {
-        auto head = connect(ctx, 200);
+        auto head = connect_head(ctx, 200);
         action(*head, mask_of(args->axes));
         const device::HeadStatus st = head->status();
         ctx.emit(status_json(st), status_text(st));
@@ -225,7 +221,7 @@ void add_device_commands(CLI::App& app, Context& ctx) {
     cmd->add_option("PY", args->y, "y_hat, px")->required();
     cmd->add_option("--eye", args->eye, "left | right")->check(CLI::IsMember({"left", "right"}));
     cmd->callback([&ctx, args] {
-      auto head = connect(ctx, 1000);
+      auto head = connect_head(ctx, 1000);
       if (any_disabled(head->status())) head->enable();
       const auto target = head->look(args->eye == "left" ? Eye::left : Eye::right, args->x, args->y);
       const device::MoveResult r = head->wait_settled(0.05);

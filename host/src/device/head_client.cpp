@@ -201,8 +201,7 @@ void HeadClient::track(const AxisAngles_deg& position, const AxisAngles_deg& vel
     t.angle[a] = steps_of_deg(position[a]);
     t.velocity[a] = steps_per_ms_of_dps(velocity_dps[a]);
   }
-  const ClockSync clock = session_->clock();
-  t.apply_at_us = static_cast<uint32_t>(static_cast<int64_t>(std::llround(clock.mcu_at(at_host_us)))) &
+  t.apply_at_us = static_cast<uint32_t>(static_cast<int64_t>(std::llround(session_->mcu_time_at(at_host_us)))) &
                   0xFFFFFFu;
   session_->send_setpoint(t);
 }

@@ -353,6 +353,10 @@ ClockSync Session::clock() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return clock_;
 }
+double Session::mcu_time_at(double host_us) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return clock_.mcu_at(host_us);
+}
 std::string Session::last_error() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return error_;

@@ -85,6 +85,7 @@ class HeadController {
   };
 
   float joint_rad(const Axis& a, int32_t counts) const;
+  int32_t pursuit_timeout_us() const { return static_cast<int32_t>(config_.pursuit_timeout_ms * 1000u); }
   bool enabled(const Axis& a) const;
   bool start_saccade(int axis, float target_rad);
   bool start_saccade(Axis& a, float target_rad);

@@ -128,9 +128,12 @@ class Session {
   };
   FaultTally fault_tally(protocol::FaultCode code) const;
 
-  ClockSync clock() const;
+  ClockSync clock() const;  // a copy, window and all: for inspection
+  // The MCU time at a host time (clock().mcu_at() without copying the clock sync), as
+  // every streamed setpoint needs it.
+  double mcu_time_at(double host_us) const;
   // The session's own clock (us since it opened): the time base of telemetry handlers and
-  // of clock().mcu_at().
+  // of mcu_time_at().
   int64_t host_time_us() const { return now_us(); }
   bool connected() const { return !lost_; }
   std::string last_error() const;
