@@ -22,15 +22,15 @@ class QemuHead final : public firmware::Board {
                 plant::GearmotorPlant(firmware::azimuth_drive())} {}
 
   void advance_plants(float dt_s) {
-    for (int i = 0; i < 3; ++i) plants_[i].step(dt_s, enabled_[i], duty_[i]);
+    for (int i = 0; i < 3; ++i) plants_[i].step(dt_s, bridge_[i], duty_[i]);
   }
 
   void set_control_time(uint32_t us) { control_time_us_ = us; }
   uint32_t now_us() override { return control_time_us_; }
   uint32_t profile_ns() override { return static_cast<uint32_t>(board::ticks_now() * 40u); }
   int32_t encoder_counts(int axis) override { return plants_[axis].encoder_counts(); }
-  void set_motor(int axis, bool enabled, float duty) override {
-    enabled_[axis] = enabled;
+  void set_bridge(int axis, firmware::Bridge mode, float duty) override {
+    bridge_[axis] = mode;
     duty_[axis] = duty;
   }
   // Queued, never waited for: QEMU's UART drains into the pty at its own pace (slowly,
@@ -55,7 +55,7 @@ class QemuHead final : public firmware::Board {
 
  private:
   plant::GearmotorPlant plants_[3];
-  bool enabled_[3] = {};
+  firmware::Bridge bridge_[3] = {firmware::Bridge::off, firmware::Bridge::off, firmware::Bridge::off};
   float duty_[3] = {};
   uint8_t tx_ring_[4096] = {};
   uint32_t tx_head_ = 0, tx_tail_ = 0, tx_dropped_ = 0;

@@ -129,11 +129,13 @@ int32_t HeadBoard::encoder_counts(int axis) {
   return counts_[axis];
 }
 
-void HeadBoard::set_motor(int axis, bool enabled, float duty) {
+void HeadBoard::set_bridge(int axis, firmware::Bridge mode, float duty) {
   const uint32_t enable_pin = 12u + static_cast<uint32_t>(axis), dir_pin = static_cast<uint32_t>(axis);
-  if (!enabled) {
+  if (mode != firmware::Bridge::drive) {
+    // The PWM held low; with the bridge enabled that is both low-side switches on (the
+    // winding shorted: braking), with it disabled every switch open (coasting).
     tim1().ccr[axis] = 0;
-    gpio('B').bsrr = 1u << (enable_pin + 16);
+    gpio('B').bsrr = mode == firmware::Bridge::brake ? 1u << enable_pin : 1u << (enable_pin + 16);
     return;
   }
   const float magnitude = duty < 0 ? -duty : duty;

@@ -1,6 +1,9 @@
 // The head controller on an STM32F405 (168 MHz Cortex-M4F):
 //   TIM1 CH1-3 (PA8, PA9, PA10): 20 kHz PWM for the three H-bridges (alt, az_left,
-//     az_right), direction on PB0-PB2, bridge enable on PB12-PB14;
+//     az_right), direction on PB0-PB2, bridge enable on PB12-PB14; the bridges are
+//     sign-magnitude with slow decay: enabled with the PWM low, both low-side switches
+//     conduct (the winding shorted: Bridge::brake); disabled, every switch is open
+//     (Bridge::off, coasting);
 //   TIM2 (PA0/PA1), TIM3 (PA6/PA7), TIM4 (PB6/PB7): the quadrature encoders, x4;
 //   USART2 (PA2 TX, PA3 RX) at 921600 baud, both ways by DMA1 (stream 5 RX circular,
 //     stream 6 TX from a ring);
@@ -28,7 +31,7 @@ class HeadBoard final : public firmware::Board {
   uint32_t now_us() override { return control_time_us_; }
   uint32_t profile_ns() override;
   int32_t encoder_counts(int axis) override;
-  void set_motor(int axis, bool enabled, float duty) override;
+  void set_bridge(int axis, firmware::Bridge mode, float duty) override;
   void serial_write(const uint8_t* bytes, size_t size) override;
   size_t serial_tx_backlog() override { return tx_head_ - tx_tail_; }  // in flight counts too
   void kick_watchdog() override;

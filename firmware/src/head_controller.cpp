@@ -1,6 +1,9 @@
 #include "headkit/firmware/head_controller.hpp"
 
+#include "headkit/firmware/pursuit_governor.hpp"
 #include "headkit/shared/encoder.hpp"
+
+#include <math.h>
 
 namespace headkit::firmware {
 namespace {
@@ -32,7 +35,28 @@ T saturate(float v, float lo, float hi) {
 }
 
 constexpr uint16_t kLatchedFaults = fault_bit(FaultCode::encoder) | fault_bit(FaultCode::stall) |
-                                    fault_bit(FaultCode::position_limit) | fault_bit(FaultCode::estop);
+                                    fault_bit(FaultCode::position_limit) | fault_bit(FaultCode::estop) |
+                                    fault_bit(FaultCode::oscillation) | fault_bit(FaultCode::overspeed);
+
+// How strongly a stop ends: a stop under way toward one ending is never turned into a
+// weaker one (a disable does not undo an e-stop's brake).
+int strength(AxisState ending) {
+  switch (ending) {
+    case AxisState::estop: return 3;
+    case AxisState::fault: return 2;
+    case AxisState::disabled: return 1;
+    default: return 0;
+  }
+}
+
+Bridge bridge_of(AxisState s) {
+  switch (s) {
+    case AxisState::disabled: return Bridge::off;
+    case AxisState::fault:
+    case AxisState::estop: return Bridge::brake;
+    default: return Bridge::drive;
+  }
+}
 
 }  // namespace
 
@@ -51,6 +75,9 @@ HeadController::HeadController(Board& board, const HeadConfig& config)
     a.stuck_counts = a.counts;
     a.observer.reset(joint_rad(a, a.counts));
     a.ref = {a.observer.position(), 0, 0};
+    a.reach = a.config.soft;
+    a.oscillation.configure(config.oscillation_error_rad, config.oscillation_half_cycles,
+                            config.oscillation_window_ms * config.loop_rate_hz / 1000u);
   }
   last_host_us_ = board.now_us();
 }
@@ -59,9 +86,13 @@ float HeadController::joint_rad(const Axis& a, int32_t counts) const {
   return rad_of_steps(fx::angle_of_counts(a.config.encoder, counts).signed_steps());
 }
 
-bool HeadController::enabled(const Axis& a) const {
+bool HeadController::driven(const Axis& a) const {
   return a.state == AxisState::holding || a.state == AxisState::moving || a.state == AxisState::tracking ||
          a.state == AxisState::stopping;
+}
+
+bool HeadController::accepts_targets(const Axis& a) const {
+  return driven(a) && !(a.state == AxisState::stopping && a.after_stop != AxisState::holding);
 }
 
 void HeadController::tick() {
@@ -82,11 +113,7 @@ void HeadController::tick() {
     }
   }
 
-  if (board_.estop_input() && !(faults_ & fault_bit(FaultCode::estop))) {
-    all_motors_off(AxisState::estop);
-    faults_ |= fault_bit(FaultCode::estop);
-    report(FaultCode::estop, kAxisCount, 1);
-  }
+  if (board_.estop_input() && !(faults_ & fault_bit(FaultCode::estop))) estop(1);
 
   bool moving = false;
   for (Axis& a : axes_) {
@@ -98,21 +125,30 @@ void HeadController::tick() {
     watchdog_fired_ = true;
     faults_ |= fault_bit(FaultCode::watchdog);
     for (Axis& a : axes_) {
-      if (a.state == AxisState::moving || a.state == AxisState::tracking) start_controlled_stop(a);
+      if (a.state == AxisState::moving || a.state == AxisState::tracking) stop_axis(a, AxisState::holding);
     }
     report(FaultCode::watchdog, kAxisCount, static_cast<int32_t>(now - last_host_us_));
   }
 
   for (int i = 0; i < kAxisCount; ++i) {
     Axis& a = axes_[i];
-    if (!enabled(a)) {
-      board_.set_motor(i, false, 0.0f);
+    if (!driven(a)) {
+      board_.set_bridge(i, bridge_of(a.state), 0.0f);
       continue;
     }
     update_reference(a, now);
-    a.output = a.controller.update(a.ref, a.observer.position(), a.observer.velocity());
+    update_reach(a);
+    a.output = a.controller.update(a.ref, a.observer.position(), a.observer.velocity(), velocity_bounds(i));
     check_axis_faults(i);
-    if (enabled(a)) board_.set_motor(i, true, a.output.voltage_V / a.config.model.supply_V);
+    if (driven(a)) {
+      board_.set_bridge(i, Bridge::drive, a.output.voltage_V / a.config.model.supply_V);
+    } else {
+      board_.set_bridge(i, bridge_of(a.state), 0.0f);
+    }
+  }
+  // A fault on a later axis stops the earlier ones this tick too; their bridges follow.
+  for (int i = 0; i < kAxisCount; ++i) {
+    if (!driven(axes_[i])) board_.set_bridge(i, bridge_of(axes_[i].state), 0.0f);
   }
 
   if (telemetry_period_ticks_ != 0 && --telemetry_countdown_ == 0) {
@@ -138,6 +174,8 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
         if (a.pursuit_pending && a.state == AxisState::moving) {
           a.pursuit_pending = false;
           a.state = AxisState::tracking;
+        } else if (a.state == AxisState::stopping) {
+          finish_stop(a);
         } else {
           a.state = AxisState::holding;
         }
@@ -150,7 +188,7 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
       const int32_t since_stamp_us = static_cast<int32_t>(now_us - a.track_t0_us);
       const int32_t since_arrival_us = static_cast<int32_t>(now_us - a.track_rx_us);
       if (since_arrival_us > pursuit_timeout_us() || since_stamp_us > pursuit_timeout_us()) {
-        start_controlled_stop(a);
+        stop_axis(a, AxisState::holding);
         return;
       }
       const float t = static_cast<float>(since_stamp_us) * 1e-6f;
@@ -159,20 +197,20 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
       // a guess: then on at the velocity reached.
       const float t_accel = clamp(t, -kPursuitAccelerationHorizon_s, kPursuitAccelerationHorizon_s);
       const float accel = a.track_acceleration_rad_s2;
-      float p = a.track_position_rad + a.track_velocity_rad_s * t + accel * t_accel * (t - 0.5f * t_accel);
-      float v = a.track_velocity_rad_s + accel * t_accel;
-      // Never follow past a soft limit: stop at it.
-      if (p <= a.config.soft.min_rad || p >= a.config.soft.max_rad) {
-        p = clamp(p, a.config.soft.min_rad, a.config.soft.max_rad);
-        v = 0.0f;
-      }
+      const float p = a.track_position_rad + a.track_velocity_rad_s * t + accel * t_accel * (t - 0.5f * t_accel);
+      const float v = a.track_velocity_rad_s + accel * t_accel;
+      const float in_limits = clamp(p, a.config.soft.min_rad, a.config.soft.max_rad);
       // A target that jumped away (a new stream, a late or mistimed stamp) is never
       // stepped to: it is caught by a saccade within the limits, then tracked again.
-      if (abs_f(p - a.ref.position_rad) > config_.pursuit_capture_rad) {
-        if (!start_catch_up(a, p, v)) start_controlled_stop(a);
+      if (abs_f(in_limits - a.ref.position_rad) > config_.pursuit_capture_rad) {
+        if (!start_catch_up(a, in_limits, v)) stop_axis(a, AxisState::holding);
         return;
       }
-      a.ref = {p, v, a.track_acceleration_rad_s2};
+      // Otherwise followed within the limits: braking ahead of a soft limit, never faster
+      // than the axis's speed, never accelerating harder than its motion limit.
+      const PursuitBounds bounds{a.reach.min_rad, a.reach.max_rad, a.config.motion.max_velocity,
+                                 a.config.motion.max_acceleration, stop_deceleration(index_of(a))};
+      a.ref = govern_pursuit(a.ref, {p, v, t_accel < kPursuitAccelerationHorizon_s ? accel : 0.0f}, bounds, dt_s_);
       break;
     }
     default:
@@ -182,14 +220,33 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
   }
 }
 
+AxisController::VelocityBounds HeadController::velocity_bounds(int axis) const {
+  // Never faster than the board's saccade speed, nor toward a soft limit faster than a
+  // stop at the board's deceleration could still end at it, from where the axis is.
+  const Axis& a = axes_[axis];
+  const float speed = config_.axes[axis].motion.max_velocity;
+  const float decel = stop_deceleration(axis);
+  const float p = a.observer.position();
+  const float up = p < a.reach.max_rad ? sqrtf(2.0f * decel * (a.reach.max_rad - p)) : 0.0f;
+  const float down = p > a.reach.min_rad ? sqrtf(2.0f * decel * (p - a.reach.min_rad)) : 0.0f;
+  return {-(down < speed ? down : speed), up < speed ? up : speed};
+}
+
+void HeadController::update_reach(Axis& a) {
+  // Back inside as far as the reference has come: the bound tightens, never loosens.
+  const SoftLimits& soft = a.config.soft;
+  a.reach.min_rad = clamp(a.ref.position_rad, a.reach.min_rad, soft.min_rad);
+  a.reach.max_rad = clamp(a.ref.position_rad, soft.max_rad, a.reach.max_rad);
+}
+
 bool HeadController::start_saccade(int axis, float target_rad) { return start_saccade(axes_[axis], target_rad); }
 
 bool HeadController::start_saccade(Axis& a, float target_rad) {
-  if (!a.config.soft.contains(target_rad)) return false;
+  if (!a.config.soft.contains(target_rad) || !accepts_targets(a)) return false;
   TrapezoidalTrajectory plan;
   if (!plan.plan(a.ref.position_rad, a.ref.velocity_rad_s, target_rad, a.config.motion)) return false;
   // From a fast start the stop can run past the target: refuse rather than overrun.
-  if (!a.config.soft.contains(plan.min_position()) || !a.config.soft.contains(plan.max_position())) return false;
+  if (!a.reach.contains(plan.min_position()) || !a.reach.contains(plan.max_position())) return false;
   a.trajectory = plan;
   a.trajectory_time_s = 0;
   a.state = AxisState::moving;
@@ -207,64 +264,142 @@ bool HeadController::start_catch_up(Axis& a, float target_now_rad, float velocit
   return true;
 }
 
-void HeadController::start_controlled_stop(Axis& a) {
-  // To rest as fast as the saccade limits allow, from where the reference is now.
-  const float v = a.ref.velocity_rad_s;
-  const float stop = a.ref.position_rad + v * abs_f(v) / (2.0f * a.config.motion.max_acceleration);
-  TrapezoidalTrajectory plan;
-  if (plan.plan(a.ref.position_rad, v, clamp(stop, a.config.soft.min_rad, a.config.soft.max_rad), a.config.motion)) {
-    a.trajectory = plan;
-    a.trajectory_time_s = 0;
-    a.state = AxisState::stopping;
-  } else {
-    a.ref = {a.ref.position_rad, 0, 0};
-    a.state = AxisState::holding;
+void HeadController::stop_axis(Axis& a, AxisState then) {
+  if (!driven(a)) {
+    // At rest already, or coasting: only a latch (fault, e-stop) changes it, to braking.
+    if (strength(then) >= strength(AxisState::fault) && strength(then) > strength(a.state)) a.state = then;
+    return;
   }
+  if (a.state == AxisState::stopping) {
+    if (strength(then) > strength(a.after_stop)) a.after_stop = then;
+    return;
+  }
+  // To rest at the board's saccade acceleration (whatever set_trajectory narrowed the
+  // saccades to), from where the reference is now; never turned back toward a limit.
+  TrapezoidalTrajectory plan;
+  if (plan.plan_stop(a.ref.position_rad, a.ref.velocity_rad_s, stop_deceleration(index_of(a)))) {
+    a.trajectory = plan;
+  } else {
+    a.trajectory.plan_stop(a.observer.position(), 0.0f, stop_deceleration(index_of(a)));
+  }
+  a.trajectory_time_s = 0;
+  a.state = AxisState::stopping;
+  a.after_stop = then;
   a.pursuit_pending = false;
+}
+
+void HeadController::stop_all(AxisState then) {
+  for (Axis& a : axes_) stop_axis(a, then);
+}
+
+void HeadController::finish_stop(Axis& a) {
+  a.state = a.after_stop;
+  a.after_stop = AxisState::holding;
+  a.ref = {a.ref.position_rad, 0, 0};
+  if (a.state != AxisState::holding) {
+    a.controller.reset();
+    a.output = {0, 0, false};
+  }
+}
+
+void HeadController::brake_axis(Axis& a) {
+  a.state = AxisState::fault;
+  a.after_stop = AxisState::holding;
+  a.pursuit_pending = false;
+  a.controller.reset();
+  a.output = {0, 0, false};
+  board_.set_bridge(index_of(a), Bridge::brake, 0.0f);
 }
 
 void HeadController::check_axis_faults(int axis) {
   Axis& a = axes_[axis];
   const float max_torque = a.config.model.max_torque_Nm();
-  // Encoder frozen while the loop pushes hard: a broken encoder (or a blocked joint whose
-  // encoder reads perfectly still); either way the motor must not keep pushing.
-  if (abs_f(a.output.torque_Nm) >= 0.5f * max_torque && a.counts == a.stuck_counts) {
-    if (++a.stuck_ticks * 1000u >= config_.encoder_stuck_ms * config_.loop_rate_hz) {
-      enter_fault(FaultCode::encoder, axis, a.counts);
+  // Encoder frozen while the loop pushes: a broken encoder (or a blocked joint whose
+  // encoder reads perfectly still); either way the motor must not keep pushing. Pushing
+  // hard (half the peak torque) moves any axis a count within a millisecond; pushing at
+  // three times its friction, within a few: so frozen counts that long are a fault.
+  const float torque = abs_f(a.output.torque_Nm);
+  const bool pushing_hard = torque >= 0.5f * max_torque;
+  const bool pushing = torque >= 3.0f * a.config.model.coulomb_friction_Nm;
+  if ((pushing_hard || pushing) && a.counts == a.stuck_counts) {
+    ++a.stuck_ticks;
+    if (pushing_hard) ++a.stuck_hard_ticks;
+    const uint32_t limit_ticks = config_.encoder_stuck_ms * config_.loop_rate_hz / 1000u;
+    if (a.stuck_hard_ticks >= limit_ticks || a.stuck_ticks >= kEncoderStuckFrictionFactor * limit_ticks) {
+      enter_fault(FaultCode::encoder, axis, a.counts, false);
       return;
     }
   } else {
-    a.stuck_ticks = 0;
+    a.stuck_ticks = a.stuck_hard_ticks = 0;
     a.stuck_counts = a.counts;
   }
-  const float error = a.ref.position_rad - a.observer.position();
+  if (drive_weaker_than_asked(a)) {
+    enter_fault(FaultCode::stall, axis, static_cast<int32_t>(a.drive_expected_dv * 1000.0f), false);
+    return;
+  }
+  const float p = a.observer.position();
+  const float error = a.ref.position_rad - p;
   if (abs_f(error) > config_.stall_error_rad) {
     if (++a.stall_ticks * 1000u >= config_.stall_ms * config_.loop_rate_hz) {
-      enter_fault(FaultCode::stall, axis, steps_of(error));
+      enter_fault(FaultCode::stall, axis, steps_of(error), false);
       return;
     }
   } else {
     a.stall_ticks = 0;
   }
-  const float p = a.observer.position();
-  if (p < a.config.soft.min_rad - config_.limit_margin_rad || p > a.config.soft.max_rad + config_.limit_margin_rad) {
-    enter_fault(FaultCode::position_limit, axis, steps_of(p));
+  if (a.oscillation.update(error)) {
+    enter_fault(FaultCode::oscillation, axis, steps_of(error), false);
+    return;
+  }
+  const float speed_limit = config_.overspeed_ratio * config_.axes[axis].motion.max_velocity;
+  if (abs_f(a.observer.velocity()) > speed_limit) {
+    enter_fault(FaultCode::overspeed, axis, static_cast<int32_t>(a.observer.velocity() * 1000.0f), false);
+    return;
+  }
+  if (p < a.reach.min_rad - config_.limit_margin_rad || p > a.reach.max_rad + config_.limit_margin_rad) {
+    enter_fault(FaultCode::position_limit, axis, steps_of(p), false);
   }
 }
 
-void HeadController::all_motors_off(AxisState state) {
-  for (int i = 0; i < kAxisCount; ++i) {
-    axes_[i].state = state;
-    axes_[i].output = {0, 0, false};
-    axes_[i].pursuit_pending = false;
-    board_.set_motor(i, false, 0.0f);
+bool HeadController::drive_weaker_than_asked(Axis& a) {
+  // While the loop asks for half the peak torque or more, one way, the model says how much
+  // the axis's speed must change over a window; a drive that delivers under 40 % of that
+  // (a bridge in current fold-back, a sagging supply, a blocked joint) cannot stop the
+  // axis where the plans assume, so it is found within the window, not after the stall
+  // time.
+  const AxisModel& m = a.config.model;
+  const float torque = a.output.torque_Nm;
+  const float direction = torque < 0 ? -1.0f : 1.0f;
+  if (abs_f(torque) < 0.5f * m.max_torque_Nm() || (a.drive_ticks > 0 && direction != a.drive_direction)) {
+    a.drive_ticks = 0;
+    return false;
   }
+  const float v = a.observer.velocity();
+  if (a.drive_ticks == 0) {
+    a.drive_direction = direction;
+    a.drive_start_velocity = v;
+    a.drive_expected_dv = 0;
+  }
+  const float friction = m.coulomb_friction_Nm * (v > 0 ? 1.0f : (v < 0 ? -1.0f : direction));
+  a.drive_expected_dv += (torque - friction - m.viscous_friction_Nms * v) / m.inertia_kgm2 * dt_s_;
+  if (++a.drive_ticks < kDriveCheckTicks) return false;
+  const float observed = (v - a.drive_start_velocity) * direction;
+  const float expected = a.drive_expected_dv * direction;
+  a.drive_ticks = 0;
+  return expected > 0 && observed < kDriveDeliveredShare * expected;
 }
 
-void HeadController::enter_fault(FaultCode code, int axis, int32_t detail) {
-  all_motors_off(AxisState::fault);
+void HeadController::enter_fault(FaultCode code, int axis, int32_t detail, bool trusted) {
+  if (!trusted) brake_axis(axes_[axis]);
+  stop_all(AxisState::fault);
   faults_ |= fault_bit(code);
   report(code, axis, detail);
+}
+
+void HeadController::estop(int32_t reason) {
+  stop_all(AxisState::estop);
+  faults_ |= fault_bit(FaultCode::estop);
+  report(FaultCode::estop, kAxisCount, reason);
 }
 
 void HeadController::report(FaultCode code, int axis, int32_t detail) {
@@ -340,7 +475,7 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
   float target[kAxisCount];
   for (int i = 0; i < kAxisCount; ++i) {
     target[i] = rad_of_steps(t.angle[i]);
-    if (enabled(axes_[i]) && !axes_[i].config.soft.contains(target[i])) {
+    if (accepts_targets(axes_[i]) && !axes_[i].config.soft.contains(target[i])) {
       report(FaultCode::target_rejected, i, t.angle[i]);
       return;
     }
@@ -360,12 +495,13 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
   }
   for (int i = 0; i < kAxisCount; ++i) {
     Axis& a = axes_[i];
-    if (!enabled(a)) continue;
+    if (!accepts_targets(a)) continue;
     if (!pursuit) {
       if (!start_saccade(i, target[i])) report(FaultCode::target_rejected, i, t.angle[i]);
       continue;
     }
-    const float v = rad_s_of(t.velocity[i]);
+    // Never faster than the axis goes, whatever the wire carried.
+    const float v = clamp(rad_s_of(t.velocity[i]), -a.config.motion.max_velocity, a.config.motion.max_velocity);
     // Acceleration feed-forward from successive streamed velocities.
     const float dt = static_cast<float>(static_cast<int32_t>(t0 - a.track_t0_us)) * 1e-6f;
     const float accel =
@@ -395,7 +531,7 @@ void HeadController::setpoint(const FixationTarget& t, uint32_t) {
   const int az_axis = t.eye == 0 ? 1 : 2;
   Axis& alt = axes_[0];
   Axis& az = axes_[az_axis];
-  if (!enabled(alt) || !enabled(az)) return;
+  if (!accepts_targets(alt) || !accepts_targets(az)) return;
   const fx::Angle alt_now = fx::Angle{static_cast<uint32_t>(steps_of(alt.observer.position()))};
   const fx::Angle az_now = fx::Angle{static_cast<uint32_t>(steps_of(az.observer.position()))};
   fx::Pixel pixel{fx::Pixels::from_raw(t.pixel_x), fx::Pixels::from_raw(t.pixel_y)};
@@ -420,22 +556,39 @@ NakReason HeadController::command(const SetLimits& m) {
   const AxisConfig& factory = config_.axes[m.axis];
   const SoftLimits soft{rad_of_steps(m.min_angle), rad_of_steps(m.max_angle)};
   const MotionLimits motion{rad_s_of(m.max_velocity), rad_s2_of(m.max_acceleration)};
-  // Limits can only narrow what the board's configuration allows, and must hold where
-  // the axis is going now.
+  // Limits can only narrow what the board's configuration allows ...
   if (soft.min_rad < factory.soft.min_rad || soft.max_rad > factory.soft.max_rad ||
       motion.max_velocity > factory.motion.max_velocity || motion.max_acceleration > factory.motion.max_acceleration) {
     return NakReason::beyond_limits;
   }
-  if (enabled(a) && !soft.contains(a.ref.position_rad)) return NakReason::beyond_limits;
+  // ... and take effect only where the axis is inside them, and the motion under way
+  // already respects them: a saccade or stop whose whole path lies inside, a pursuit
+  // whose reference can stop inside.
+  if (!soft.contains(a.observer.position())) return NakReason::beyond_limits;
+  if (driven(a)) {
+    const bool planned = a.state == AxisState::moving || a.state == AxisState::stopping;
+    const float lowest = planned ? a.trajectory.min_position() : a.ref.position_rad;
+    const float highest = planned ? a.trajectory.max_position() : a.ref.position_rad;
+    const float stop_at = a.ref.position_rad + stopping_distance(a.ref.velocity_rad_s, stop_deceleration(m.axis));
+    if (!soft.contains(lowest) || !soft.contains(highest) || !soft.contains(a.ref.position_rad) ||
+        !soft.contains(stop_at)) {
+      return NakReason::beyond_limits;
+    }
+  }
   a.config.soft = soft;
   a.config.motion = motion;
+  a.reach = soft;
   return NakReason{};
 }
 
 NakReason HeadController::command(const SetGains& m) {
   const AxisGains g{of_q16(m.position_kp), of_q16(m.velocity_kp), of_q16(m.velocity_ki), of_q16(m.acceleration_ff),
                     of_q16(m.integrator_limit)};
-  if (g.acceleration_ff < 0.0f || g.acceleration_ff > 2.0f) return NakReason::out_of_range;
+  const AxisConfig& factory = config_.axes[m.axis];
+  if (check_gains(g, factory.model, gain_bounds(factory.observer_bandwidth_rad_s, config_.loop_rate_hz)) !=
+      GainField::none) {
+    return NakReason::out_of_range;
+  }
   axes_[m.axis].config.gains = g;
   axes_[m.axis].controller.set_gains(g);
   return NakReason{};
@@ -449,6 +602,8 @@ NakReason HeadController::command(const SetTrajectory& m) {
       motion.max_acceleration > factory.motion.max_acceleration) {
     return NakReason::beyond_limits;
   }
+  // A saccade under way keeps its plan (inside the soft limits whatever these are); stops
+  // decelerate at the board's limit, never at these.
   axes_[m.axis].config.motion = motion;
   return NakReason{};
 }
@@ -458,36 +613,43 @@ NakReason HeadController::command(const Enable& m) {
   for (int i = 0; i < kAxisCount; ++i) {
     if (!(m.axis_mask & (1u << i))) continue;
     Axis& a = axes_[i];
-    if (enabled(a)) continue;
-    // Hold where the axis is; a fault or e-stop is cleared by this enable.
-    a.ref = {a.observer.position(), 0, 0};
+    if (a.state == AxisState::stopping) {
+      a.after_stop = AxisState::holding;  // the stop runs on to rest, then holds
+      continue;
+    }
+    if (driven(a)) continue;
+    // Hold where the axis is; a fault or e-stop is cleared by this enable. Beyond a soft
+    // limit it may only come back in.
+    const float p = a.observer.position();
+    a.ref = {p, 0, 0};
+    a.reach = {p < a.config.soft.min_rad ? p : a.config.soft.min_rad, p > a.config.soft.max_rad ? p : a.config.soft.max_rad};
     a.controller.reset();
-    a.stuck_ticks = a.stall_ticks = 0;
+    a.oscillation.reset();
+    a.stuck_ticks = a.stuck_hard_ticks = a.stall_ticks = a.drive_ticks = 0;
     a.stuck_counts = a.counts;
     a.state = AxisState::holding;
   }
   bool any_faulted = false;
-  for (const Axis& a : axes_) any_faulted = any_faulted || a.state == AxisState::fault || a.state == AxisState::estop;
+  for (const Axis& a : axes_) {
+    any_faulted = any_faulted || a.state == AxisState::fault || a.state == AxisState::estop ||
+                  (a.state == AxisState::stopping && strength(a.after_stop) >= strength(AxisState::fault));
+  }
   if (!any_faulted) faults_ &= static_cast<uint16_t>(~kLatchedFaults);
   last_host_us_ = board_.now_us();
   return NakReason{};
 }
 
 NakReason HeadController::command(const Disable& m) {
+  // Brought to rest under control first, then the bridge released; a latched fault or
+  // e-stop stays latched (braked).
   for (int i = 0; i < kAxisCount; ++i) {
-    if (!(m.axis_mask & (1u << i))) continue;
-    Axis& a = axes_[i];
-    if (a.state == AxisState::fault || a.state == AxisState::estop) continue;  // stays latched
-    a.state = AxisState::disabled;
-    board_.set_motor(i, false, 0.0f);
+    if (m.axis_mask & (1u << i)) stop_axis(axes_[i], AxisState::disabled);
   }
   return NakReason{};
 }
 
 NakReason HeadController::command(const EStop& m) {
-  all_motors_off(AxisState::estop);
-  faults_ |= fault_bit(FaultCode::estop);
-  report(FaultCode::estop, kAxisCount, m.reason);
+  estop(m.reason);
   return NakReason{};
 }
 

@@ -56,6 +56,21 @@ bool TrapezoidalTrajectory::plan(float position, float velocity, float target, c
   return true;
 }
 
+bool TrapezoidalTrajectory::plan_stop(float position, float velocity, float deceleration) {
+  if (!finite(position) || !finite(velocity) || !finite(deceleration) || !(deceleration > 0)) return false;
+  start_position_ = position;
+  start_velocity_ = velocity;
+  cruise_velocity_ = velocity;
+  accel_ = 0;
+  decel_ = velocity < 0 ? deceleration : -deceleration;
+  accel_time_ = cruise_time_ = 0;
+  decel_time_ = fabsf(velocity) / deceleration;
+  target_ = position + velocity * decel_time_ / 2;
+  min_position_ = position < target_ ? position : target_;
+  max_position_ = position < target_ ? target_ : position;
+  return true;
+}
+
 TrajectoryPoint TrapezoidalTrajectory::at(float t) const {
   if (t <= 0) return {start_position_, start_velocity_, 0};
   if (t < accel_time_) {

@@ -3,7 +3,9 @@
 // naks, telemetry, fault reports). No threads, no pty: exact and fast.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -25,6 +27,8 @@ class SimDriver {
 
   sim::SimulatedHead head;
   std::vector<FaultReport> faults;
+  // Runs after every control tick of run_ms (and ticks()), e.g. to watch the plants.
+  std::function<void()> each_tick;
   std::vector<Telemetry> telemetry;
   Nak last_nak{};
 
@@ -35,9 +39,10 @@ class SimDriver {
     head.step();
     return drain() == Ack::kId;
   }
-  bool handshake(uint32_t schema = kSchemaHash) {
+  bool handshake(uint32_t schema = kSchemaHash, uint32_t nonce = 1) {
     IdentifyRequest r;
     r.host_schema_hash = schema;
+    r.session_nonce = nonce;
     send(r, command_sequence_++, kFlagSync);
     head.step();
     drain();
@@ -52,9 +57,20 @@ class SimDriver {
     const int ticks = static_cast<int>(ms * head.core().config().loop_rate_hz / 1000.0 + 0.5);
     for (int i = 0; i < ticks; ++i) {
       head.step();
+      if (each_tick) each_tick();
       if ((i & 15) == 0) drain();
     }
     drain();
+  }
+  // True when no bridge drives and every axis is at rest: where every stop must end
+  // for a latched fault or e-stop. (Rest: under 0.3 deg/s; the plant's load drifts
+  // through the gearhead's 0.02 deg of lost motion without friction of its own.)
+  bool unpowered_at_rest(double speed_rad_s = 5e-3) {
+    for (int a = 0; a < 3; ++a) {
+      if (head.bridge(a) == firmware::Bridge::drive) return false;
+      if (std::abs(head.plant(a).load_velocity_rad_s()) > speed_rad_s) return false;
+    }
+    return true;
   }
   bool start_telemetry(uint16_t rate_hz) {
     TelemetryRequest r;

@@ -2,7 +2,7 @@
 // controlled stop within the watchdog time; a target beyond a limit -> refused, never
 // driven; an encoder stuck -> fault, motors off, reported; garbage during motion -> the
 // motion unchanged and the garbage counted; another schema -> the motors stay off; a
-// stall and the e-stop input -> motors off.
+// stall and the e-stop input -> stopped, then braked (docs/servo.md, "Stops").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,12 +20,6 @@ bool has_fault(SimDriver& d, FaultCode code) {
   return false;
 }
 
-bool all_off(SimDriver& d) {
-  for (int a = 0; a < 3; ++a) {
-    if (d.head.plant(a).current_A() != 0.0f) return false;
-  }
-  return true;
-}
 
 TEST(Supervisor, LinkLostMidSaccadeStopsUnderControlWithinTheWatchdogTime) {
   SimDriver d;
@@ -93,7 +87,7 @@ TEST(Supervisor, ATargetBeyondASoftLimitIsRefusedAndNeverDriven) {
   EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::beyond_limits));
 }
 
-TEST(Supervisor, AStuckEncoderFaultsAndSwitchesEveryMotorOff) {
+TEST(Supervisor, AStuckEncoderBrakesItsAxisAndStopsTheOthersThenBrakesThem) {
   SimDriver d;
   d.handshake();
   ASSERT_TRUE(d.enable_all());
@@ -104,13 +98,14 @@ TEST(Supervisor, AStuckEncoderFaultsAndSwitchesEveryMotorOff) {
   ASSERT_TRUE(has_fault(d, FaultCode::encoder));
   EXPECT_EQ(d.faults.front().axis, 0);
   for (int a = 0; a < 3; ++a) EXPECT_EQ(d.head.core().state(a), AxisState::fault);
-  EXPECT_TRUE(all_off(d));
+  EXPECT_EQ(d.head.bridge(0), firmware::Bridge::brake);  // the winding shorted, not open
+  EXPECT_TRUE(d.unpowered_at_rest());
   ASSERT_FALSE(d.telemetry.empty());
   EXPECT_TRUE(d.telemetry.back().faults & fault_bit(FaultCode::encoder));
-  // The motors stay off: setpoints are ignored until an enable clears the fault.
+  // The motors stay unpowered: setpoints are ignored until an enable clears the fault.
   d.saccade(0, 10, 10);
   d.run_ms(50);
-  EXPECT_TRUE(all_off(d));
+  EXPECT_TRUE(d.unpowered_at_rest());
 }
 
 TEST(Supervisor, AStallFaultsWhenTheAxisCannotFollow) {
@@ -125,7 +120,8 @@ TEST(Supervisor, AStallFaultsWhenTheAxisCannotFollow) {
   d.saccade(0, 30, 0);
   d.run_ms(400);
   EXPECT_TRUE(has_fault(d, FaultCode::stall));
-  EXPECT_TRUE(all_off(d));
+  EXPECT_EQ(d.head.bridge(1), firmware::Bridge::brake);
+  EXPECT_TRUE(d.unpowered_at_rest());
 }
 
 TEST(Supervisor, GarbageOnTheLineDuringMotionLeavesTheMotionUnchangedAndIsCounted) {
@@ -170,11 +166,55 @@ TEST(Supervisor, AHostOfAnotherSchemaCannotEnableTheMotors) {
   d.saccade(10, 10, 10);
   d.run_ms(100);
   for (int a = 0; a < 3; ++a) EXPECT_EQ(d.head.core().state(a), AxisState::disabled);
-  EXPECT_TRUE(all_off(d));
+  EXPECT_TRUE(d.unpowered_at_rest());
   EXPECT_NEAR(deg_of_rad(d.head.plant(0).load_angle_rad()), 0.0, 1e-6);
 }
 
-TEST(Supervisor, TheEStopInputSwitchesEverythingOffUntilReleasedAndReEnabled) {
+// Issue 11, item 5: after a matching host enabled the head, a host of another schema
+// took the session and moved it. Now it is obeyed in nothing but identify, ping, stats and
+// the schema request.
+TEST(Supervisor, AHostOfAnotherSchemaIsObeyedInNothingOnceItTakesTheSession) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  d.saccade(5, 5, 5);
+  d.run_ms(200);
+  d.handshake(kSchemaHash ^ 0x1234u, /*nonce=*/77);
+  auto refused = [&](auto message) {
+    const bool acked = d.command(message);
+    return !acked && d.last_nak.reason == static_cast<uint8_t>(NakReason::schema_mismatch);
+  };
+  SetGains gains;
+  gains.axis = 1;
+  gains.position_kp = gains.velocity_kp = 1 << 16;
+  EXPECT_TRUE(refused(gains));
+  SetLimits limits;
+  limits.axis = 1, limits.min_angle = steps_of_deg(-1), limits.max_angle = steps_of_deg(1);
+  limits.max_velocity = 10, limits.max_acceleration = 10;
+  EXPECT_TRUE(refused(limits));
+  SetTrajectory trajectory;
+  trajectory.axis = 1, trajectory.max_velocity = 10, trajectory.max_acceleration = 10;
+  EXPECT_TRUE(refused(trajectory));
+  EXPECT_TRUE(refused(EStop{}));
+  Disable disable;
+  disable.axis_mask = 7;
+  EXPECT_TRUE(refused(disable));
+  TelemetryRequest telemetry;
+  telemetry.rate_hz = 100;
+  EXPECT_TRUE(refused(telemetry));
+  EXPECT_TRUE(d.command(Ping{}));
+  EXPECT_TRUE(d.command(StatsRequest{}));
+  d.saccade(-20, -20, -20);
+  d.pursue(1, 0, 100);
+  d.run_ms(200);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(d.head.core().state(a), AxisState::holding);
+    EXPECT_NEAR(deg_of_rad(d.head.plant(a).load_angle_rad()), 5.0, 0.05);
+  }
+  EXPECT_EQ(d.head.core().faults() & fault_bit(FaultCode::estop), 0);
+}
+
+TEST(Supervisor, TheEStopInputStopsAndBrakesEverythingUntilReleasedAndReEnabled) {
   SimDriver d;
   d.handshake();
   ASSERT_TRUE(d.enable_all());
@@ -182,7 +222,10 @@ TEST(Supervisor, TheEStopInputSwitchesEverythingOffUntilReleasedAndReEnabled) {
   d.run_ms(10);
   d.head.set_estop(true);
   d.run_ms(1);
-  EXPECT_TRUE(all_off(d));
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(d.head.core().state(a), AxisState::stopping);
+  d.run_ms(60);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(d.head.core().state(a), AxisState::estop);
+  EXPECT_TRUE(d.unpowered_at_rest());
   EXPECT_TRUE(has_fault(d, FaultCode::estop));
   EXPECT_FALSE(d.enable_all());
   EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::faulted));

@@ -55,23 +55,23 @@ void GearmotorPlant::set_angle(float joint_rad) {
   motor_velocity_ = load_velocity_ = current_ = 0;
 }
 
-void GearmotorPlant::step(float dt_s, bool enabled, float duty) {
-  const float volts = clamp(duty, -1.0f, 1.0f) * data_.supply_V;
+void GearmotorPlant::step(float dt_s, firmware::Bridge mode, float duty) {
+  const float volts = mode == firmware::Bridge::drive ? clamp(duty, -1.0f, 1.0f) * data_.supply_V : 0.0f;
   time_debt_ += dt_s;
   while (time_debt_ >= 0.5f * substep_s_) {
-    substep(substep_s_, enabled, volts);
+    substep(substep_s_, mode, volts);
     time_debt_ -= substep_s_;
   }
 }
 
-void GearmotorPlant::substep(float h, bool enabled, float volts) {
+void GearmotorPlant::substep(float h, firmware::Bridge mode, float volts) {
   // The current over the substep, exactly for a constant back-EMF.
-  if (enabled) {
+  if (mode == firmware::Bridge::off) {
+    current_ = 0;
+  } else {
     const float steady = (volts - emf_per_rad_s_ * motor_velocity_) / data_.resistance_ohm;
     current_ = steady + (current_ - steady) * current_decay_;
-    current_ = clamp(current_, -data_.current_limit_A, data_.current_limit_A);
-  } else {
-    current_ = 0;
+    if (mode == firmware::Bridge::drive) current_ = clamp(current_, -data_.current_limit_A, data_.current_limit_A);
   }
   const float motor_torque = torque_per_amp_ * current_;
   const float half_gap = 0.5f * data_.backlash_rad;

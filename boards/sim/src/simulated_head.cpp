@@ -23,7 +23,7 @@ uint32_t SimulatedHead::profile_ns() {
 
 void SimulatedHead::step() {
   const float dt = static_cast<float>(period_us_ * 1e-6);
-  for (int i = 0; i < 3; ++i) plants_[i].step(dt, enabled_[i], duty_[i]);
+  for (int i = 0; i < 3; ++i) plants_[i].step(dt, bridge_[i], duty_[i]);
   time_accumulator_us_ += period_us_;
   const auto whole = static_cast<uint64_t>(time_accumulator_us_);
   time_us_ += whole;

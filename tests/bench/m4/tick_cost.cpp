@@ -17,13 +17,13 @@ class CostBoard final : public firmware::Board {
   plant::GearmotorPlant plants[3] = {plant::GearmotorPlant(firmware::altitude_drive()),
                                      plant::GearmotorPlant(firmware::azimuth_drive()),
                                      plant::GearmotorPlant(firmware::azimuth_drive())};
-  bool enabled[3] = {};
+  firmware::Bridge bridge[3] = {firmware::Bridge::off, firmware::Bridge::off, firmware::Bridge::off};
   float duty[3] = {};
   uint32_t time_us = 0;
   uint32_t now_us() override { return time_us; }
   uint32_t profile_ns() override { return static_cast<uint32_t>(board::ticks_now() * 40u); }
   int32_t encoder_counts(int axis) override { return plants[axis].encoder_counts(); }
-  void set_motor(int axis, bool on, float d) override { enabled[axis] = on, duty[axis] = d; }
+  void set_bridge(int axis, firmware::Bridge m, float d) override { bridge[axis] = m, duty[axis] = d; }
   void serial_write(const uint8_t*, size_t) override {}
   void kick_watchdog() override {}
   bool estop_input() override { return false; }
@@ -53,7 +53,7 @@ int main() {
   const int kTicks = 20000;
   for (int i = 0; i < kTicks; ++i) {
     b.time_us += 100;
-    for (int a = 0; a < 3; ++a) b.plants[a].step(1e-4f, b.enabled[a], b.duty[a]);
+    for (int a = 0; a < 3; ++a) b.plants[a].step(1e-4f, b.bridge[a], b.duty[a]);
     if (i < 10000 && i % 1000 == 0) {  // a saccade every 100 ms, all three axes
       protocol::AxisTargets s;
       const float deg = (i / 1000) % 2 ? -10.0f : 10.0f;

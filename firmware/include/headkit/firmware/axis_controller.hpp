@@ -2,7 +2,10 @@
 // then the torque turned into a bridge voltage that keeps the winding current within the
 // bridge's limit (V = R i + back-EMF), clamped to the supply. The integrator stops and
 // bleeds while the output saturates (anti-windup), so a long saccade does not leave a
-// wound-up integrator to overshoot with.
+// wound-up integrator to overshoot with. The velocity the position loop asks for is held
+// within bounds the caller gives each tick (the axis's speed, and the braking envelope of
+// its soft limits at the measured position): a lagging axis catches up by running beside
+// its reference, never at a speed from which it could not stop before a limit.
 #pragma once
 
 #include "headkit/firmware/axis_model.hpp"
@@ -26,7 +29,10 @@ class AxisController {
   const AxisGains& gains() const { return gains_; }
   void reset() { integrator_Nm_ = 0.0f; }
 
-  ControlOutput update(const Reference& ref, float position_rad, float velocity_rad_s);
+  struct VelocityBounds {
+    float min_rad_s, max_rad_s;
+  };
+  ControlOutput update(const Reference& ref, float position_rad, float velocity_rad_s, const VelocityBounds& bounds);
 
  private:
   AxisModel model_{};

@@ -9,6 +9,15 @@
 
 namespace headkit::firmware {
 
+// What an H-bridge does with its motor's winding.
+enum class Bridge : uint8_t {
+  off,    // every switch open: the winding floats and the axis coasts (moved by hand)
+  drive,  // switching at the commanded duty
+  brake,  // both low-side switches on: the winding shorted, so the back-EMF's own current
+          // brakes the axis (no power from the supply; needs no sensor; the stop of an
+          // axis whose loop cannot be trusted, and how a latched fault or e-stop rests)
+};
+
 class Board {
  public:
   // Microseconds since boot, wrapping: stamps frames and times the command watchdog.
@@ -18,9 +27,9 @@ class Board {
   virtual uint32_t profile_ns() = 0;
   // The quadrature count of an axis's motor encoder.
   virtual int32_t encoder_counts(int axis) = 0;
-  // Drives an axis's H-bridge at a duty in [-1, 1] (sign: direction), or switches the
-  // bridge off (coasting) when `enabled` is false.
-  virtual void set_motor(int axis, bool enabled, float duty) = 0;
+  // Sets an axis's H-bridge: `duty` in [-1, 1] (sign: direction) applies with
+  // Bridge::drive only.
+  virtual void set_bridge(int axis, Bridge mode, float duty) = 0;
   // Queues bytes for the serial port (never blocks; a board drops what does not fit and
   // says so in its counters).
   virtual void serial_write(const uint8_t* bytes, size_t size) = 0;

@@ -22,9 +22,16 @@ struct HeadConfig {
   float stall_error_rad;          // following error beyond this ...
   uint32_t stall_ms;              // ... for this long: stall fault
   uint32_t encoder_stuck_ms;      // counts frozen while driven at half torque or more: encoder fault
+                                  // (at half torque an axis moves a count in under a ms)
   float limit_margin_rad;         // measured position beyond a soft limit by this: fault
   fx::HeadGeometry geometry;
   fx::Camera camera;
+  // An unstable loop (OscillationMonitor): the following error swinging across +-this ...
+  float oscillation_error_rad = 0.15f * kPi / 180.0f;
+  uint32_t oscillation_half_cycles = 8;  // ... this many times ...
+  uint32_t oscillation_window_ms = 200;  // ... within this: oscillation fault
+  // A runaway: the measured speed beyond this share of the board's saccade speed.
+  float overspeed_ratio = 1.3f;
 };
 
 // The nominal model of a drive, at the joint.
@@ -63,8 +70,8 @@ constexpr HeadConfig default_head_config(const char* board_name) {
           1.0f * kPi / 180.0f,
           3.0f * kPi / 180.0f,
           100,
-          30,
-          2.0f * kPi / 180.0f,
+          5,
+          1.0f * kPi / 180.0f,
           fx::HeadGeometry::report(),
           fx::Camera::report()};
 }

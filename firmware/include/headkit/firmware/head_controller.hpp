@@ -3,8 +3,14 @@
 // encoders and drives the bridges through Board. Per tick and axis: the encoder observer,
 // the reference (saccade trajectory, pursuit of a streamed target, or hold), the cascaded
 // loop, the fault checks. The supervisor never plans or follows a reference beyond a soft
-// limit, stops the head under control when the host goes quiet, and switches every motor
-// off on an encoder fault, a stall, a limit breach or an e-stop.
+// limit (pursuit brakes ahead of one), and every stop reaches rest (docs/servo.md, "Stops"):
+//   controlled stop (IEC 60204-1 category 2): the watchdog, a pursuit stream that ends:
+//     decelerate at the board's saccade acceleration, then hold;
+//   disable: the same deceleration, then the bridge off;
+//   e-stop (input or command), and any fault on another axis (category 1): the same
+//     deceleration, then the winding shorted (Bridge::brake) and latched;
+//   an axis whose loop cannot be trusted (encoder, stall, limit breach, oscillation,
+//     overspeed): braked at once with the winding shorted; the others stop as above.
 #pragma once
 
 #include <stddef.h>
@@ -13,7 +19,9 @@
 #include "headkit/firmware/axis_controller.hpp"
 #include "headkit/firmware/board.hpp"
 #include "headkit/firmware/encoder_observer.hpp"
+#include "headkit/firmware/gain_bounds.hpp"
 #include "headkit/firmware/head_config.hpp"
+#include "headkit/firmware/oscillation_monitor.hpp"
 #include "headkit/firmware/trajectory.hpp"
 #include "headkit/protocol/firmware_endpoint.hpp"
 #include "headkit/protocol/head_state.hpp"
@@ -68,7 +76,11 @@ class HeadController {
     AxisController controller;
     TrapezoidalTrajectory trajectory;
     AxisState state = AxisState::disabled;
+    AxisState after_stop = AxisState::holding;  // where a stop (state stopping) ends
     Reference ref{0, 0, 0};
+    // Enabled beyond a soft limit, the axis may only move back: the bound it is held to
+    // is where it stood, tightened as it comes in.
+    SoftLimits reach{0, 0};
     float trajectory_time_s = 0;
     // Pursuit: the streamed target is (position, velocity) at track_t0_us.
     float track_position_rad = 0, track_velocity_rad_s = 0, track_acceleration_rad_s2 = 0;
@@ -76,7 +88,12 @@ class HeadController {
     bool pursuit_pending = false;  // a catch-up saccade runs, then tracking
     // Measurement and fault detection.
     int32_t counts = 0, stuck_counts = 0;
-    uint32_t stuck_ticks = 0, stall_ticks = 0;
+    uint32_t stuck_ticks = 0, stuck_hard_ticks = 0, stall_ticks = 0;
+    // The drive check: over a window of hard pushing one way, the speed change the model
+    // expects against what the observer saw.
+    uint32_t drive_ticks = 0;
+    float drive_direction = 0, drive_start_velocity = 0, drive_expected_dv = 0;
+    OscillationMonitor oscillation;
     ControlOutput output{0, 0, false};
   };
   struct Transmit {
@@ -86,17 +103,31 @@ class HeadController {
 
   float joint_rad(const Axis& a, int32_t counts) const;
   int32_t pursuit_timeout_us() const { return static_cast<int32_t>(config_.pursuit_timeout_ms * 1000u); }
-  bool enabled(const Axis& a) const;
+  // Driven by its loop (holding, moving, tracking, stopping).
+  bool driven(const Axis& a) const;
+  // Takes new targets: driven, and not on its way to disabled, fault or estop.
+  bool accepts_targets(const Axis& a) const;
+  float stop_deceleration(int axis) const { return config_.axes[axis].motion.max_acceleration; }
+  int index_of(const Axis& a) const { return static_cast<int>(&a - axes_); }
   bool start_saccade(int axis, float target_rad);
   bool start_saccade(Axis& a, float target_rad);
   bool start_catch_up(Axis& a, float target_now_rad, float velocity_rad_s);
-  void start_controlled_stop(Axis& a);
+  // A controlled stop from where the reference is, ending in `then` (holding, disabled,
+  // fault, estop); a stop already under way keeps the stronger ending.
+  void stop_axis(Axis& a, AxisState then);
+  void stop_all(AxisState then);
+  void finish_stop(Axis& a);
+  void brake_axis(Axis& a);
   void update_reference(Axis& a, uint32_t now_us);
+  void update_reach(Axis& a);
+  AxisController::VelocityBounds velocity_bounds(int axis) const;
   void check_axis_faults(int axis);
-  void enter_fault(FaultCode code, int axis, int32_t detail);
+  bool drive_weaker_than_asked(Axis& a);
+  // `trusted`: the axis's loop can still stop it (a fault elsewhere); else it is braked.
+  void enter_fault(FaultCode code, int axis, int32_t detail, bool trusted);
   void report(FaultCode code, int axis, int32_t detail);
   void send_telemetry();
-  void all_motors_off(AxisState state);
+  void estop(int32_t reason);
 
   Board& board_;
   HeadConfig config_;
@@ -115,6 +146,11 @@ class HeadController {
   uint32_t telemetry_deferred_ = 0;
   static constexpr size_t kTelemetryBacklogLimit_bytes = 128;  // under three telemetry frames
   static constexpr float kPursuitAccelerationHorizon_s = 0.02f;
+  // Frozen counts while pushing at 3x friction (not hard) are a fault after this many
+  // times encoder_stuck_ms.
+  static constexpr uint32_t kEncoderStuckFrictionFactor = 10;
+  static constexpr uint32_t kDriveCheckTicks = 50;       // 5 ms at 10 kHz
+  static constexpr float kDriveDeliveredShare = 0.4f;
   uint64_t tick_ns_sum_ = 0;
   uint32_t tick_ns_max_ = 0, tick_ns_count_ = 0;
 };

@@ -21,6 +21,11 @@ class TrapezoidalTrajectory {
   // for non-finite input or limits that are not positive.
   bool plan(float position, float velocity, float target, const MotionLimits& limits);
 
+  // A stop: from (position, velocity) straight to rest at `deceleration` (> 0), ending
+  // wherever that takes it (never turned back toward a target). False for non-finite
+  // input or a deceleration that is not positive.
+  bool plan_stop(float position, float velocity, float deceleration);
+
   // The set point at time t (s) since the plan; before 0 the start, after the end the
   // target at rest.
   TrajectoryPoint at(float t) const;

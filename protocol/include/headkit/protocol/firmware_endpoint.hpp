@@ -1,7 +1,9 @@
 // The firmware's end of the link, portable: bytes in, frames out. It runs every command
 // exactly once and in order (CommandReceiver), answers each with an ack or a specific nak,
-// applies the newest setpoint only (SetpointFilter), refuses to enable motors for a host
-// whose schema differs, and counts everything for the stats. The firmware core supplies a
+// applies the newest setpoint only (SetpointFilter), obeys nothing from a host whose
+// schema differs (it may only identify, ping and ask for stats or the schema: every other
+// command is refused with schema_mismatch and its setpoints are dropped and counted), and
+// counts everything for the stats. The firmware core supplies a
 // Handler and a transmit function; nothing here allocates.
 //
 // Handler interface (static, so no virtual calls in the control loop):
@@ -46,6 +48,7 @@ class FirmwareEndpoint {
   uint32_t stale_setpoints() const { return axis_setpoints_.stale() + fixation_setpoints_.stale(); }
   uint32_t duplicates() const { return commands_.duplicates(); }
   uint32_t naks_sent() const { return naks_sent_; }
+  uint32_t refused_setpoints() const { return refused_setpoints_; }
 
  private:
   using Receiver = CommandReceiver<32, 8>;
@@ -133,16 +136,15 @@ class FirmwareEndpoint {
     st.rx_too_short = c.too_short;
     st.duplicates = commands_.duplicates();
     st.naks_sent = naks_sent_;
+    st.rx_bad_version = c.bad_version;
+    st.refused_setpoints = refused_setpoints_;
     emit(st, reply_sequence_++);
     return NakReason{};
   }
   NakReason execute(const Ping&) { return NakReason{}; }
-  NakReason execute(const Enable& e) {
-    if (!host_schema_ok_) return NakReason::schema_mismatch;  // motors stay off
-    return handler_.command(e);
-  }
   template <class M>
   NakReason execute(const M& m) {
+    if (!host_schema_ok_) return NakReason::schema_mismatch;  // a host that may read the wire otherwise
     return handler_.command(m);
   }
 
@@ -204,6 +206,10 @@ class FirmwareEndpoint {
   }
 
   void on_setpoint(const FrameHeader& h) {
+    if (!host_schema_ok_) {
+      ++refused_setpoints_;
+      return;
+    }
     if (h.message_id == AxisTargets::kId) {
       AxisTargets t;
       if (decode_payload(rx_.payload(), rx_.payload_size(), t) == DecodeError::none && axis_setpoints_.accept(h.sequence)) {
@@ -229,6 +235,7 @@ class FirmwareEndpoint {
   uint32_t now_us_ = 0;
   uint16_t reply_sequence_ = 0, telemetry_sequence_ = 0, event_sequence_ = 0;
   uint32_t naks_sent_ = 0;
+  uint32_t refused_setpoints_ = 0;  // from a host whose schema differs
 };
 
 }  // namespace headkit::protocol

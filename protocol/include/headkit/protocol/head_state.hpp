@@ -15,9 +15,10 @@ enum class AxisState : uint8_t {
   holding = 1,   // at rest on its target
   moving = 2,    // following a saccade trajectory
   tracking = 3,  // following a streamed target (pursuit)
-  stopping = 4,  // the command watchdog fired: decelerating to rest, then holding
-  fault = 5,     // motor off until the fault is cleared by an enable
-  estop = 6,     // motor off: emergency stop
+  stopping = 4,  // a controlled stop: decelerating to rest at the board's limit, then
+                 // holding (watchdog), disabled (disable), fault or estop
+  fault = 5,     // winding shorted (braking), unpowered, until an enable clears the fault
+  estop = 6,     // winding shorted (braking), unpowered: emergency stop
 };
 
 constexpr const char* axis_state_name(uint8_t s) {
@@ -43,8 +44,10 @@ enum class FaultCode : uint8_t {
   estop = 5,            // emergency stop (input or command)
   overrun = 6,          // a control tick ran past its period
   target_late = 7,      // a pursuit target stamped too far from when it arrived was refused (event only)
+  oscillation = 8,      // the following error kept swinging across its band: the loop rings
+  overspeed = 9,        // an axis ran faster than its loop would ever ask: a runaway
 };
-inline constexpr int kFaultCodeCount = 8;
+inline constexpr int kFaultCodeCount = 10;
 
 constexpr uint16_t fault_bit(FaultCode c) { return static_cast<uint16_t>(1u << static_cast<uint8_t>(c)); }
 
@@ -58,6 +61,8 @@ constexpr const char* fault_name(uint8_t code) {
     case 5: return "estop";
     case 6: return "overrun";
     case 7: return "target_late";
+    case 8: return "oscillation";
+    case 9: return "overspeed";
     default: return "unknown";
   }
 }

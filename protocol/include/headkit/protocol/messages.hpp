@@ -275,6 +275,8 @@ struct Stats {
   uint32_t loop_rate_hz = 0, ticks = 0, overruns = 0;
   uint32_t rx_frames = 0, rx_bad_crc = 0, rx_bad_stuffing = 0, rx_too_long = 0, rx_too_short = 0;
   uint32_t duplicates = 0, naks_sent = 0;
+  uint32_t rx_bad_version = 0;     // frames of another protocol version, dropped
+  uint32_t refused_setpoints = 0;  // setpoints from a host whose schema differs, dropped
   template <class S, class V> static constexpr void fields(S& s, V& v) {
     v.field("loop_time_max_ns", s.loop_time_max_ns);
     v.field("loop_time_mean_ns", s.loop_time_mean_ns);
@@ -289,6 +291,8 @@ struct Stats {
     v.field("rx_too_short", s.rx_too_short);
     v.field("duplicates", s.duplicates);
     v.field("naks_sent", s.naks_sent);
+    v.field("rx_bad_version", s.rx_bad_version);
+    v.field("refused_setpoints", s.refused_setpoints);
   }
   constexpr bool valid() const { return cpu_load_permille <= 1000; }
 };

@@ -11,6 +11,7 @@
 
 #include <stdint.h>
 
+#include "headkit/firmware/board.hpp"
 #include "headkit/firmware/gearmotor.hpp"
 
 namespace headkit::plant {
@@ -19,10 +20,14 @@ class GearmotorPlant {
  public:
   explicit GearmotorPlant(const firmware::GearmotorData& data, float substep_s = 25e-6f);
 
-  // Advances by dt (a whole number of substeps is taken) with the bridge at `duty` in
-  // [-1, 1], or open (coasting: the current decays through the diodes, modelled as 0 V
-  // with the current forced to zero) when not enabled.
-  void step(float dt_s, bool enabled, float duty);
+  // Advances by dt (a whole number of substeps is taken) with the bridge
+  //   drive: at `duty` in [-1, 1] of the supply, the current clamped to the bridge's limit;
+  //   off:   open (coasting: the current decays through the diodes, modelled as forced to
+  //          zero);
+  //   brake: the winding shorted (0 V across it, L di/dt = -R i - kE w): the back-EMF's own
+  //          current brakes the motor; the bridge's current limit does not act (its
+  //          chopper is off), so the current is what the winding and the speed make it.
+  void step(float dt_s, firmware::Bridge mode, float duty);
 
   int32_t encoder_counts() const;
   float load_angle_rad() const { return load_angle_; }       // what the camera sees
@@ -36,7 +41,7 @@ class GearmotorPlant {
   const firmware::GearmotorData& data() const { return data_; }
 
  private:
-  void substep(float h, bool enabled, float volts);
+  void substep(float h, firmware::Bridge mode, float volts);
 
   firmware::GearmotorData data_;
   float substep_s_;

@@ -38,8 +38,8 @@ class SimulatedHead final : public firmware::Board {
   uint32_t now_us() override { return static_cast<uint32_t>(time_us_); }
   uint32_t profile_ns() override;
   int32_t encoder_counts(int axis) override { return plants_[axis].encoder_counts(); }
-  void set_motor(int axis, bool enabled, float duty) override {
-    enabled_[axis] = enabled;
+  void set_bridge(int axis, firmware::Bridge mode, float duty) override {
+    bridge_[axis] = mode;
     duty_[axis] = duty;
   }
   void serial_write(const uint8_t* bytes, std::size_t size) override { tx_.insert(tx_.end(), bytes, bytes + size); }
@@ -48,10 +48,11 @@ class SimulatedHead final : public firmware::Board {
   bool estop_input() override { return estop_; }
 
   uint64_t watchdog_kicks() const { return watchdog_kicks_; }
+  firmware::Bridge bridge(int axis) const { return bridge_[axis]; }
 
  private:
   std::vector<plant::GearmotorPlant> plants_;
-  bool enabled_[3] = {};
+  firmware::Bridge bridge_[3] = {firmware::Bridge::off, firmware::Bridge::off, firmware::Bridge::off};
   float duty_[3] = {};
   uint64_t time_us_ = 0;
   double period_us_;
