@@ -198,5 +198,28 @@ TEST(Stops, GainsOutsideTheModelsStabilityBoundsAreRefused) {
   EXPECT_TRUE(d.command(same));
 }
 
+// An encoder wired backwards (A and B swapped) turns the loop's feedback positive: the
+// axis runs away from where the loop pushes it. The drive check sees the speed change
+// the wrong way within its 5 ms window and brakes the axis.
+TEST(Stops, AnEncoderWiredBackwardsIsFoundWithinMillisecondsAndBraked) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  d.head.plant(2).reverse_encoder();
+  d.saccade(0, 0, 10);
+  double found_ms = -1;
+  const double start_s = d.head.time_s();
+  d.each_tick = [&] {
+    if (found_ms < 0 && d.head.core().state(2) == AxisState::fault) found_ms = (d.head.time_s() - start_s) * 1e3;
+  };
+  d.run_ms(300);
+  EXPECT_TRUE(d.head.core().faults() & fault_bit(FaultCode::stall));
+  EXPECT_GT(found_ms, 0);
+  EXPECT_LT(found_ms, 15);
+  EXPECT_EQ(d.head.bridge(2), firmware::Bridge::brake);
+  EXPECT_TRUE(d.unpowered_at_rest());
+  EXPECT_LT(std::fabs(deg_of_rad(d.head.plant(2).load_angle_rad())), 2.0);
+}
+
 }  // namespace
 }  // namespace headkit::servo_test

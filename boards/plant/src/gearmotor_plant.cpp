@@ -114,7 +114,8 @@ int32_t GearmotorPlant::encoder_counts() const {
   const float motor_turns = motor_angle_ * static_cast<float>(data_.gear_ratio) / (2.0f * firmware::kPi);
   const float counts = motor_turns * static_cast<float>(data_.encoder_counts_per_rev);
   const int32_t c = static_cast<int32_t>(counts);
-  return counts < 0 && static_cast<float>(c) != counts ? c - 1 : c;  // floor
+  const int32_t floor = counts < 0 && static_cast<float>(c) != counts ? c - 1 : c;
+  return encoder_reversed_ ? -floor : floor;
 }
 
 float time_optimal_bound_s(const firmware::GearmotorData& d, float distance_rad) {

@@ -37,6 +37,8 @@ class GearmotorPlant {
   void set_angle(float joint_rad);  // both sides, at rest, teeth in the middle of the gap
   // Fault injection for tests: the encoder reads this count forever.
   void freeze_encoder() { encoder_frozen_ = true, frozen_counts_ = encoder_counts(); }
+  // Fault injection for tests: the encoder's A and B channels swapped (it counts backwards).
+  void reverse_encoder() { encoder_reversed_ = !encoder_reversed_; }
 
   const firmware::GearmotorData& data() const { return data_; }
 
@@ -53,6 +55,7 @@ class GearmotorPlant {
   float current_ = 0;
   float time_debt_ = 0;
   bool encoder_frozen_ = false;
+  bool encoder_reversed_ = false;
   int32_t frozen_counts_ = 0;
 };
 
