@@ -35,11 +35,12 @@ size_t encode_frame(const FrameHeader& h, const uint8_t* payload, size_t payload
   for (size_t i = 0; i < payload_size; ++i) raw[kHeaderSize + i] = payload[i];
   const size_t body = kHeaderSize + payload_size;
   put_u32(raw + body, crc32c(raw, body));
-  if (capacity < 1) return 0;
-  const size_t stuffed = cobs_encode(raw, body + kCrcSize, wire, capacity - 1);
+  if (capacity < 2) return 0;
+  wire[0] = 0;
+  const size_t stuffed = cobs_encode(raw, body + kCrcSize, wire + 1, capacity - 2);
   if (stuffed == 0) return 0;
-  wire[stuffed] = 0;
-  return stuffed + 1;
+  wire[stuffed + 1] = 0;
+  return stuffed + 2;
 }
 
 void FrameDecoder::reject(FrameError error) {
@@ -71,11 +72,15 @@ bool FrameDecoder::finish_frame() {
     return false;
   }
   const uint8_t version = static_cast<uint8_t>(decoded_[0] >> 4);
+  const FrameHeader header{version, decoded_[1], get_u16(decoded_ + 2), static_cast<uint8_t>(decoded_[0] & 0x0F),
+                           get_u24(decoded_ + 4)};
   if (version != kProtocolVersion) {
     reject(FrameError::bad_version);
+    foreign_header_ = header;
+    foreign_pending_ = true;
     return false;
   }
-  header_ = {version, decoded_[1], get_u16(decoded_ + 2), static_cast<uint8_t>(decoded_[0] & 0x0F), get_u24(decoded_ + 4)};
+  header_ = header;
   payload_size_ = body - kHeaderSize;
   last_error_ = FrameError::none;
   ++counters_.frames;

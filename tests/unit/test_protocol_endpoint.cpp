@@ -50,7 +50,7 @@ struct Fixture {
 
   template <class M>
   void send(const M& m, uint16_t sequence, uint8_t flags = 0, size_t trim = 0) {
-    uint8_t payload[kMaxPayloadSize], wire[kMaxWireSize];
+    uint8_t payload[kMaxPayloadSize] = {}, wire[kMaxWireSize];
     const size_t n = encode_payload(m, payload) - trim;
     const size_t w = encode_frame({kProtocolVersion, M::kId, sequence, flags, 0}, payload, n, wire, sizeof wire);
     for (size_t i = 0; i < w; ++i) fw.on_byte(wire[i], 1000);
@@ -132,6 +132,127 @@ TEST(FirmwareEndpoint, AHostOfAnotherSchemaCannotEnableTheMotors) {
   EXPECT_TRUE(reported);
 }
 
+// Issue 11, item 5: the schema check gated only Enable; a mismatched host's gains, limits,
+// e-stop and setpoints were obeyed.
+TEST(FirmwareEndpoint, AHostOfAnotherSchemaIsObeyedInNothingButIdentifyPingStatsAndSchema) {
+  Fixture f;
+  f.handshake(kSchemaHash ^ 1);
+  f.replies();
+  auto refused = [&](auto m) {
+    f.command(m);
+    return f.last_nak().reason == static_cast<uint8_t>(NakReason::schema_mismatch);
+  };
+  SetGains g;
+  EXPECT_TRUE(refused(g));
+  SetLimits l;
+  l.min_angle = -1, l.max_angle = 1, l.max_velocity = 1, l.max_acceleration = 1;
+  EXPECT_TRUE(refused(l));
+  SetTrajectory t;
+  t.max_velocity = 1, t.max_acceleration = 1;
+  EXPECT_TRUE(refused(t));
+  EXPECT_TRUE(refused(EStop{}));
+  Disable d;
+  d.axis_mask = 1;
+  EXPECT_TRUE(refused(d));
+  TelemetryRequest r;
+  EXPECT_TRUE(refused(r));
+  EXPECT_EQ(f.handler.gains, 0);
+  AxisTargets target;
+  target.angle[0] = 5;
+  f.send(target, 1);
+  FixationTarget fix;
+  f.send(fix, 1);
+  EXPECT_EQ(f.handler.setpoints, 0);
+  EXPECT_EQ(f.fw.refused_setpoints(), 2u);
+  // What it may do: ping, stats, schema.
+  for (const auto& m : {Ping::kId, StatsRequest::kId, SchemaRequest::kId}) {
+    if (m == Ping::kId) f.command(Ping{});
+    if (m == StatsRequest::kId) f.command(StatsRequest{});
+    if (m == SchemaRequest::kId) f.command(SchemaRequest{});
+    bool acked = false;
+    for (const auto& [id, p] : f.replies()) acked |= id == Ack::kId;
+    EXPECT_TRUE(acked) << int(m);
+  }
+}
+
+// Issue 11, items 7 and 8: every answer names the command it answers and the session.
+TEST(FirmwareEndpoint, EveryAnswerNamesItsCommandAndItsSession) {
+  Fixture f;
+  IdentifyRequest hello;
+  hello.host_schema_hash = kSchemaHash;
+  hello.session_nonce = 0xC0FFEE;
+  f.send(hello, f.seq++, kFlagSync);
+  f.replies();
+  f.command(Ping{});
+  SetLimits bad;
+  bad.min_angle = -1, bad.max_angle = (1 << 30) + 5, bad.max_velocity = 1, bad.max_acceleration = 1;
+  f.command(bad);
+  int answers = 0;
+  for (const auto& [id, p] : f.replies()) {
+    if (id == Ack::kId) {
+      Ack a;
+      ASSERT_EQ(decode_payload(p.data(), p.size(), a), DecodeError::none);
+      EXPECT_EQ(a.message_id, Ping::kId);
+      EXPECT_EQ(a.session_nonce, 0xC0FFEEu);
+      ++answers;
+    }
+    if (id == Nak::kId) {
+      Nak k;
+      ASSERT_EQ(decode_payload(p.data(), p.size(), k), DecodeError::none);
+      EXPECT_EQ(k.message_id, SetLimits::kId);
+      EXPECT_EQ(k.session_nonce, 0xC0FFEEu);
+      ++answers;
+    }
+  }
+  EXPECT_EQ(answers, 2);
+  // Another host's handshake: its answers carry its nonce, so the first host can tell,
+  // whatever its own next command gets (here a not_synced: older than the new session).
+  hello.session_nonce = 0xBADu;
+  f.send(hello, 7000, kFlagSync);
+  f.replies();
+  f.command(Ping{});  // the first host's
+  Nak k;
+  for (const auto& [id, p] : f.replies()) {
+    if (id == Nak::kId) {
+      ASSERT_EQ(decode_payload(p.data(), p.size(), k), DecodeError::none);
+    }
+  }
+  EXPECT_EQ(k.session_nonce, 0xBADu);
+  f.send(Ping{}, 7001);  // the second host's
+  Ack a;
+  for (const auto& [id, p] : f.replies()) {
+    if (id == Ack::kId) {
+      ASSERT_EQ(decode_payload(p.data(), p.size(), a), DecodeError::none);
+    }
+  }
+  EXPECT_EQ(a.session_nonce, 0xBADu);
+  EXPECT_EQ(a.sequence, 7001);
+}
+
+// Issue 11, item 9: frames of another version were dropped with no counter and no word.
+TEST(FirmwareEndpoint, AFrameOfAnotherVersionIsCountedAndAnsweredWithTheFirmwaresVersion) {
+  Fixture f;
+  f.handshake(kSchemaHash);
+  f.replies();
+  uint8_t payload[kMaxPayloadSize], wire[kMaxWireSize];
+  const size_t n = encode_payload(Ping{}, payload);
+  const size_t w = encode_frame({kProtocolVersion + 1, Ping::kId, 4242, 0, 0}, payload, n, wire, sizeof wire);
+  for (size_t i = 0; i < w; ++i) f.fw.on_byte(wire[i], 1000);
+  const Nak k = f.last_nak();
+  EXPECT_EQ(k.reason, static_cast<uint8_t>(NakReason::version_mismatch));
+  EXPECT_EQ(k.detail, kProtocolVersion);
+  EXPECT_EQ(k.sequence, 4242);
+  EXPECT_EQ(f.fw.rx_counters().bad_version, 1u);
+  f.command(StatsRequest{});
+  Stats st;
+  for (const auto& [id, p] : f.replies()) {
+    if (id == Stats::kId) {
+      ASSERT_EQ(decode_payload(p.data(), p.size(), st), DecodeError::none);
+    }
+  }
+  EXPECT_EQ(st.rx_bad_version, 1u);
+}
+
 TEST(FirmwareEndpoint, BadCommandsGetSpecificNaks) {
   Fixture f;
   SetGains g;
@@ -184,6 +305,7 @@ TEST(FirmwareEndpoint, ARetransmittedCommandRunsOnceAndGetsTheSameAnswer) {
 
 TEST(FirmwareEndpoint, OnlyTheNewestSetpointIsApplied) {
   Fixture f;
+  f.handshake(kSchemaHash);
   AxisTargets t;
   t.angle[0] = 5;
   f.send(t, 10);

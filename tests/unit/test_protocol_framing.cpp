@@ -94,7 +94,7 @@ std::vector<std::vector<uint8_t>> feed(FrameDecoder& d, const std::vector<uint8_
   return out;
 }
 
-TEST(Frame, RoundTripsEveryPayloadSizeWithSixBytesOfFraming) {
+TEST(Frame, RoundTripsEveryPayloadSizeWithSevenBytesOfFramingBetweenTwoDelimiters) {
   std::mt19937_64 rng(2);
   FrameDecoder d;
   for (size_t n = 0; n <= kMaxPayloadSize; ++n) {
@@ -103,6 +103,7 @@ TEST(Frame, RoundTripsEveryPayloadSizeWithSixBytesOfFraming) {
     const FrameHeader h{kProtocolVersion, static_cast<uint8_t>(n), static_cast<uint16_t>(n * 257), 0x5, 0xDEADBEEFu};
     const auto wire = wire_frame(h, payload);
     ASSERT_EQ(wire.size(), kHeaderSize + n + kFramingOverhead) << n;
+    ASSERT_EQ(wire.front(), 0);
     ASSERT_EQ(wire.back(), 0);
     const auto got = feed(d, wire);
     ASSERT_EQ(got.size(), 1u);
@@ -112,10 +113,34 @@ TEST(Frame, RoundTripsEveryPayloadSizeWithSixBytesOfFraming) {
     ASSERT_EQ(d.header().flags, h.flags);
     ASSERT_EQ(d.header().time_us, h.time_us & kTimeMask);  // 24 bits on the wire
   }
-  EXPECT_EQ(kFramingOverhead, 6u);
+  EXPECT_EQ(kFramingOverhead, 7u);
   std::vector<uint8_t> too_big(kMaxPayloadSize + 1);
   uint8_t wire[kMaxWireSize + 8];
   EXPECT_EQ(encode_frame(FrameHeader{}, too_big.data(), too_big.size(), wire, sizeof wire), 0u);
+}
+
+// Issue 11, item 6: noise after the last delimiter was glued onto the next frame and cost
+// it its CRC (the CLI's status failed 10 of 10 times under 200 B/s of noise). With a
+// delimiter in front of every frame, noise between frames costs no frame.
+TEST(Frame, NoiseBetweenFramesNeverCostsAFrame) {
+  std::mt19937_64 rng(9);
+  FrameDecoder d;
+  int delivered = 0, sent = 0;
+  for (int k = 0; k < 2000; ++k) {
+    std::vector<uint8_t> noise(rng() % 40);
+    for (auto& b : noise) b = static_cast<uint8_t>(1 + rng() % 255);  // the worst noise: no delimiter in it
+    if (k % 3 == 0 && !noise.empty()) noise[rng() % noise.size()] = 0;
+    delivered -= static_cast<int>(feed(d, noise).size());  // noise delivers nothing ...
+    std::vector<uint8_t> payload(rng() % 60);
+    for (auto& b : payload) b = static_cast<uint8_t>(rng());
+    const auto got = feed(d, wire_frame({kProtocolVersion, 3, static_cast<uint16_t>(k), 0, 0}, payload));
+    ++sent;
+    delivered += static_cast<int>(got.size());
+    ASSERT_EQ(got.size(), 1u) << "frame " << k << " after " << noise.size() << " bytes of noise";
+    ASSERT_EQ(got[0], payload);
+  }
+  EXPECT_EQ(delivered, sent);
+  EXPECT_GT(d.counters().bad_crc + d.counters().bad_stuffing + d.counters().too_short, 1000u);
 }
 
 TEST(Frame, EverySingleBitErrorIsDetected) {

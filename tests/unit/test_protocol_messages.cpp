@@ -176,7 +176,8 @@ TEST(ProtocolMessages, PayloadSizesAreThoseOfTheFields) {
   Ack a;
   a.sequence = 0x1234;
   a.message_id = 0x56;
-  EXPECT_EQ(wire_of(a), (std::vector<uint8_t>{0x34, 0x12, 0x56}));
+  a.session_nonce = 0x0A0B0C0Du;
+  EXPECT_EQ(wire_of(a), (std::vector<uint8_t>{0x34, 0x12, 0x56, 0x0D, 0x0C, 0x0B, 0x0A}));
 }
 
 }  // namespace

@@ -1,12 +1,25 @@
 #include "headkit/device/session.hpp"
 
+#include <cstdio>
 #include <random>
-
 #include <sstream>
 
 namespace headkit::device {
 
 using namespace protocol;
+
+namespace {
+// Pending::reason for an answer that named another message than the command's.
+constexpr uint8_t kAnsweredAsAnother = 0xFE;
+
+std::string message_name(uint8_t id) {
+  std::string name = "an unknown message";
+  dispatch_id(id, [&](auto tag) { name = decltype(tag)::Message::kName; });
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02x", id);
+  return name + " (" + hex + ")";
+}
+}  // namespace
 
 const char* nak_reason_name(NakReason r) {
   switch (r) {
@@ -19,6 +32,7 @@ const char* nak_reason_name(NakReason r) {
     case NakReason::faulted: return "the axis is faulted";
     case NakReason::not_synced: return "no session (handshake first)";
     case NakReason::resend: return "resend";
+    case NakReason::version_mismatch: return "the frame was of another protocol version";
   }
   return "unknown reason";
 }
@@ -56,10 +70,12 @@ void Session::start(std::unique_ptr<Transport> transport) {
     sender_ = std::make_unique<Sender>(1000, static_cast<uint16_t>(entropy()));
     keepalive_sequence_ = -1;
     session_nonce_ = entropy();
+    seen_own_session_ = taken_over_ = false;
+    foreign_version_ = -1;
     pending_.clear();
     decoder_ = FrameDecoder();
     identified_ = schema_reported_ = false;
-    error_.clear();
+    set_error("");
     telemetry_loss_ = LossCounter();
   }
   lost_ = false;
@@ -96,6 +112,11 @@ void Session::handshake() {
   }
   std::unique_lock<std::mutex> lock(mutex_);
   if (!identified_) throw DeviceTimeout(transport_->name() + ": the device acknowledged but never identified itself");
+  if (identity_.protocol_version != kProtocolVersion) {
+    throw ProtocolError(transport_->name() + ": the head speaks protocol version " +
+                        std::to_string(identity_.protocol_version) + ", this host version " +
+                        std::to_string(kProtocolVersion));
+  }
   if (identity_.schema_hash == options_.host_schema_hash) {
     schema_differences_.clear();
     return;
@@ -138,8 +159,13 @@ void Session::enable(uint8_t axis_mask) {
   command(e);
 }
 
+void Session::throw_lost() const {
+  if (taken_over_) throw SessionTakenOver(last_error());
+  throw DeviceLost(last_error());
+}
+
 void Session::send_frame(uint8_t id, uint16_t sequence, uint8_t flags, const uint8_t* payload, std::size_t size) {
-  if (lost_) throw DeviceLost(last_error());
+  if (lost_) throw_lost();
   uint8_t wire[kMaxWireSize];
   const std::size_t n = encode_frame({kProtocolVersion, id, sequence, flags, static_cast<uint32_t>(now_us())}, payload,
                                      size, wire, sizeof wire);
@@ -153,19 +179,30 @@ void Session::run_command(uint8_t id, const char* name, const uint8_t* payload, 
   if (!changed_.wait_until(lock, deadline, [&] { return lost_ || sender_->can_queue(); })) {
     throw DeviceTimeout(std::string(name) + ": the command window stayed full");
   }
-  if (lost_) throw DeviceLost(error_);
+  if (lost_) throw_lost();
   const int32_t seq = sender_->queue(id, payload, size, sync);
   last_queued_us_ = now_us();
   Pending& p = pending_[static_cast<uint16_t>(seq)];
   p = Pending{};
   // Send it now rather than when the I/O thread next wakes.
-  if (!service_sender()) throw DeviceLost(error_);
+  if (!service_sender()) throw_lost();
   const bool answered = changed_.wait_until(lock, deadline, [&] { return lost_ || pending_[static_cast<uint16_t>(seq)].done; });
   const Pending result = pending_[static_cast<uint16_t>(seq)];
   pending_.erase(static_cast<uint16_t>(seq));
-  if (!answered) throw DeviceTimeout(std::string(name) + ": no answer from " + transport_->name() + " in " +
-                                     std::to_string(options_.command_timeout.count()) + " ms");
-  if (lost_ && !result.done) throw DeviceLost(error_);
+  if (!answered) {
+    std::string why = std::string(name) + ": no answer from " + transport_->name() + " in " +
+                      std::to_string(options_.command_timeout.count()) + " ms";
+    if (foreign_version_ >= 0) {
+      why += " (it sends frames of protocol version " + std::to_string(foreign_version_) + "; this host speaks version " +
+             std::to_string(kProtocolVersion) + ")";
+    }
+    throw DeviceTimeout(why);
+  }
+  if (lost_ && !result.done) throw_lost();
+  if (result.outcome == Sender::Outcome::nakked && result.reason == kAnsweredAsAnother) {
+    throw ProtocolError(std::string(name) + ": the head answered it as " + message_name(result.answered_as) +
+                        ": not a head this host can trust to have done what it asked");
+  }
   if (result.outcome == Sender::Outcome::nakked) {
     const auto reason = static_cast<NakReason>(result.reason);
     throw CommandRefused(std::string(name) + " refused: " + nak_reason_name(reason), reason);
@@ -185,8 +222,42 @@ void Session::finish(uint16_t sequence, Sender::Outcome outcome, uint8_t reason)
   changed_.notify_all();
 }
 
+void Session::mark_taken_over(uint32_t other_nonce) {
+  char nonce[16];
+  std::snprintf(nonce, sizeof nonce, "%08x", other_nonce);
+  set_error("another host (session " + std::string(nonce) + ") took the head over; reconnect() takes it back");
+  taken_over_ = true;
+  lost_ = true;
+  changed_.notify_all();
+}
+
+bool Session::answer_is_ours(uint16_t sequence, uint8_t message_id, uint32_t nonce, uint64_t now) {
+  if (nonce != session_nonce_) {
+    // Before our first answer, a stale reply of an earlier session still on the line;
+    // after it, another host's handshake ended ours.
+    if (seen_own_session_) mark_taken_over(nonce);
+    return false;
+  }
+  seen_own_session_ = true;
+  for (std::size_t i = 0; i < Sender::window(); ++i) {
+    const auto& s = sender_->slots()[i];
+    if (!s.used || s.sequence != sequence || s.message_id == message_id) continue;
+    // The answer to this sequence names another message: the command is answered, wrongly.
+    sender_->on_reply(sequence, true, kAnsweredAsAnother, now, [&](uint16_t seq, uint8_t, Sender::Outcome, uint8_t) {
+      if (static_cast<int32_t>(seq) == keepalive_sequence_) {
+        keepalive_sequence_ = -1;
+        return;
+      }
+      pending_[seq] = {true, Sender::Outcome::nakked, kAnsweredAsAnother, message_id};
+      changed_.notify_all();
+    });
+    return false;
+  }
+  return true;
+}
+
 void Session::mark_lost(const DeviceLost& e) {
-  error_ = std::string("device lost: ") + e.what();
+  set_error(std::string("device lost: ") + e.what());
   lost_ = true;
   changed_.notify_all();
 }
@@ -218,7 +289,10 @@ void Session::io_loop() {
     std::lock_guard<std::mutex> lock(mutex_);
     for (std::size_t i = 0; i < n; ++i) {
       if (decoder_.push(buffer[i])) on_frame(decoder_.header(), decoder_.payload(), decoder_.payload_size());
+      FrameHeader foreign;
+      if (decoder_.take_foreign_frame(foreign)) foreign_version_ = foreign.version;
     }
+    if (lost_) return;  // taken over while reading
     const int64_t now = now_us();
     if (options_.keepalive.count() > 0 && identified_ && keepalive_sequence_ < 0 && pending_.empty() &&
         sender_->can_queue() && now - last_queued_us_ >= options_.keepalive.count() * 1000) {
@@ -236,6 +310,7 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
     case Ack::kId: {
       Ack a;
       if (decode_payload(payload, size, a) != DecodeError::none) return;
+      if (!answer_is_ours(a.sequence, a.message_id, a.session_nonce, static_cast<uint64_t>(now))) return;
       // An unambiguous exchange (answered on its first try) is a clock-sync sample.
       for (std::size_t i = 0; i < Sender::window(); ++i) {
         const auto& s = sender_->slots()[i];
@@ -249,7 +324,14 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
     case Nak::kId: {
       Nak k;
       if (decode_payload(payload, size, k) != DecodeError::none) return;
-      if (k.reason == static_cast<uint8_t>(NakReason::resend)) {
+      const bool resend = k.reason == static_cast<uint8_t>(NakReason::resend);
+      // A resend request names no message (id 0): only its session is checked.
+      if (resend && k.session_nonce != session_nonce_) {
+        if (seen_own_session_) mark_taken_over(k.session_nonce);
+        return;
+      }
+      if (!resend && !answer_is_ours(k.sequence, k.message_id, k.session_nonce, static_cast<uint64_t>(now))) return;
+      if (resend) {
         sender_->on_resend_request(k.sequence, static_cast<uint64_t>(now));
       } else {
         sender_->on_reply(k.sequence, true, k.reason, static_cast<uint64_t>(now), done);
@@ -357,8 +439,12 @@ double Session::mcu_time_at(double host_us) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return clock_.mcu_at(host_us);
 }
+void Session::set_error(const std::string& text) {
+  std::lock_guard<std::mutex> lock(error_mutex_);
+  error_ = text;
+}
 std::string Session::last_error() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(error_mutex_);
   return error_;
 }
 uint32_t Session::retransmissions() const {

@@ -48,6 +48,20 @@ class LinkBehind : public Error {
   using Error::Error;
 };
 
+// The head answered a command as if it were another (its ack or nak names another
+// message): not firmware this host can trust to have done what was asked.
+class ProtocolError : public Error {
+ public:
+  using Error::Error;
+};
+
+// Another host started its own session with the head (another nonce) after this one:
+// nothing this session sends is its own any more. reconnect() takes the head back.
+class SessionTakenOver : public DeviceLost {
+ public:
+  using DeviceLost::DeviceLost;
+};
+
 class Session;
 // Watches a stretch of streaming for targets the firmware refused as late. Made before the
 // stream; check() after it waits a round trip (a ping: refusals still on the way arrive
@@ -148,6 +162,7 @@ class Session {
     bool done = false;
     Sender::Outcome outcome = Sender::Outcome::pending;
     uint8_t reason = 0;
+    uint8_t answered_as = 0;  // the message id the answer named, when it was not ours
   };
 
   void start(std::unique_ptr<Transport> transport);
@@ -157,6 +172,12 @@ class Session {
   // With mutex_ held: sends what is due; false (and the session lost) if the port failed.
   bool service_sender();
   void mark_lost(const DeviceLost& e);
+  // With mutex_ held: an answer carried another session's nonce after ours had started.
+  void mark_taken_over(uint32_t other_nonce);
+  [[noreturn]] void throw_lost() const;
+  // With mutex_ held: whether an ack or nak is this session's, and names the command it
+  // answers; records what is wrong if not.
+  bool answer_is_ours(uint16_t sequence, uint8_t message_id, uint32_t nonce, uint64_t now);
   // With mutex_ held: a command was answered (or given up on).
   void finish(uint16_t sequence, Sender::Outcome outcome, uint8_t reason);
   void on_frame(const protocol::FrameHeader& header, const uint8_t* payload, std::size_t size);
@@ -170,6 +191,9 @@ class Session {
   std::thread io_;
   std::atomic<bool> running_{false}, lost_{false};
 
+  mutable std::mutex error_mutex_;  // error_ alone, locked innermost (send_frame runs with or without mutex_)
+  std::string error_;
+  void set_error(const std::string& text);
   mutable std::mutex mutex_;  // everything below
   std::condition_variable changed_;
   std::mutex write_mutex_;
@@ -181,7 +205,7 @@ class Session {
   protocol::SchemaReport firmware_schema_;
   bool schema_reported_ = false;
   std::string schema_differences_;
-  std::string error_;
+
   ClockSync clock_;
   protocol::LossCounter telemetry_loss_;
   protocol::Stats stats_;
@@ -190,6 +214,9 @@ class Session {
   TelemetryHandler telemetry_handler_;
   std::atomic<uint16_t> setpoint_sequence_{0};
   uint32_t session_nonce_ = 0;
+  bool seen_own_session_ = false;  // an answer with this session's nonce arrived
+  std::atomic<bool> taken_over_{false};
+  int foreign_version_ = -1;       // the protocol version of frames of another version seen
   int32_t keepalive_sequence_ = -1;  // the ping in flight, if any
   int64_t last_queued_us_ = 0;
   Clock::time_point epoch_ = Clock::now();

@@ -30,7 +30,16 @@ class FirmwareEndpoint {
   // Feed every received byte; `now_us` is the MCU clock, stamped on what goes out.
   void on_byte(uint8_t byte, uint32_t now_us) {
     now_us_ = now_us;
-    if (rx_.push(byte)) on_frame();
+    if (rx_.push(byte)) {
+      on_frame();
+      return;
+    }
+    // A frame of another protocol version: tell its sender which version this is (the
+    // version nibble sits where every version has it), and obey nothing in it.
+    FrameHeader foreign;
+    if (rx_.take_foreign_frame(foreign)) {
+      reply_nak(foreign.sequence, foreign.message_id, NakReason::version_mismatch, kProtocolVersion, false);
+    }
   }
 
   // The MCU clock for frames sent outside on_byte (telemetry, events): call each tick.
@@ -65,6 +74,7 @@ class FirmwareEndpoint {
     Ack a;
     a.sequence = sequence;
     a.message_id = id;
+    a.session_nonce = session_nonce_;
     uint8_t p[16];
     const size_t n = encode_payload(a, p);
     commands_.record_reply(sequence, Ack::kId, p, n);
@@ -77,6 +87,7 @@ class FirmwareEndpoint {
     k.message_id = id;
     k.reason = static_cast<uint8_t>(reason);
     k.detail = detail;
+    k.session_nonce = session_nonce_;
     if (record) {
       uint8_t p[16];
       const size_t n = encode_payload(k, p);
@@ -201,6 +212,10 @@ class FirmwareEndpoint {
         reply_nak(h.sequence, h.message_id, NakReason::not_synced, 0, false);
         break;
       case Receiver::Verdict::too_old:
+        // Older than any answer kept: not this session's (a host whose session another
+        // host's handshake ended). Say so, with this session's nonce, rather than leave it
+        // waiting for an answer that never comes.
+        reply_nak(h.sequence, h.message_id, NakReason::not_synced, 0, false);
         break;
     }
   }

@@ -1,10 +1,13 @@
 // One frame on the wire:
-//   COBS( header(7) | payload(0..243) | CRC-32C(4) ) 0x00
+//   0x00 COBS( header(7) | payload(0..243) | CRC-32C(4) ) 0x00
+// Every frame starts and ends with the delimiter (COBS framing as commonly deployed), so
+// line noise between frames is a frame of its own that fails its CRC, never glued onto
+// the next; back-to-back frames share nothing but cost one byte more each.
 // header: version (high nibble) and flags (low nibble) in one byte, message id u8,
 // sequence u16, the sender's clock in microseconds u24 (wraps every 16.8 s; the host
 // unwraps it), little-endian. The CRC covers header and payload. A frame is at most 254
-// bytes before stuffing, so COBS adds exactly one byte: 6 bytes of framing (stuffing,
-// delimiter, CRC) on top of the 7-byte header, which keeps three axes of telemetry at
+// bytes before stuffing, so COBS adds exactly one byte: 7 bytes of framing (stuffing,
+// two delimiters, CRC) on top of the 7-byte header, which keeps three axes of telemetry at
 // 1 kHz under half of a 921600-baud link. Freestanding, no allocation.
 #pragma once
 
@@ -18,8 +21,8 @@ inline constexpr size_t kHeaderSize = 7;
 inline constexpr size_t kCrcSize = 4;
 inline constexpr size_t kMaxFrameSize = 254;  // header + payload + CRC, before stuffing
 inline constexpr size_t kMaxPayloadSize = kMaxFrameSize - kHeaderSize - kCrcSize;  // 243
-inline constexpr size_t kMaxWireSize = kMaxFrameSize + 2;  // + COBS code byte + delimiter
-inline constexpr size_t kFramingOverhead = 1 + 1 + kCrcSize;
+inline constexpr size_t kMaxWireSize = kMaxFrameSize + 3;  // + COBS code byte + two delimiters
+inline constexpr size_t kFramingOverhead = 1 + 2 + kCrcSize;
 
 struct FrameHeader {
   uint8_t version = kProtocolVersion;  // 4 bits on the wire
@@ -44,7 +47,7 @@ struct FrameCounters {
   uint32_t bad_stuffing = 0;  // malformed COBS
   uint32_t too_short = 0;     // shorter than header + CRC
   uint32_t bad_crc = 0;
-  uint32_t bad_version = 0;
+  uint32_t bad_version = 0;   // good CRC, another protocol version: dropped
   uint32_t bytes_dropped = 0;  // bytes of every rejected frame
 };
 
@@ -59,6 +62,15 @@ class FrameDecoder {
   const uint8_t* payload() const { return decoded_ + kHeaderSize; }
   size_t payload_size() const { return payload_size_; }
   FrameError last_error() const { return last_error_; }
+  // A frame of another protocol version (its CRC good) came in since the last call: its
+  // header, as far as this version reads it (the version nibble is in the same place in
+  // every version), so the receiver can say which version the other end speaks.
+  bool take_foreign_frame(FrameHeader& header) {
+    if (!foreign_pending_) return false;
+    foreign_pending_ = false;
+    header = foreign_header_;
+    return true;
+  }
   const FrameCounters& counters() const { return counters_; }
 
  private:
@@ -70,6 +82,8 @@ class FrameDecoder {
   size_t wire_size_ = 0;
   bool overflowed_ = false;
   FrameHeader header_;
+  FrameHeader foreign_header_;
+  bool foreign_pending_ = false;
   size_t payload_size_ = 0;
   FrameError last_error_ = FrameError::none;
   FrameCounters counters_;

@@ -196,13 +196,18 @@ struct Ping {
   constexpr bool valid() const { return true; }
 };
 
+// The firmware's answers name the command they answer (its sequence and message id) and
+// the session they belong to (the nonce of the identify_request that started it), so a
+// host can tell an answer to another command, or another host's session, from its own.
 struct Ack {
   HEADKIT_MESSAGE(0x30, "ack", reply)
   uint16_t sequence = 0;  // of the command acknowledged
   uint8_t message_id = 0;
+  uint32_t session_nonce = 0;
   template <class S, class V> static constexpr void fields(S& s, V& v) {
     v.field("sequence", s.sequence);
     v.field("message_id", s.message_id);
+    v.field("session_nonce", s.session_nonce);
   }
   constexpr bool valid() const { return true; }
 };
@@ -218,7 +223,9 @@ enum class NakReason : uint8_t {
   faulted = 7,
   not_synced = 8,  // no session: the host must handshake (identify with the sync flag)
   resend = 9,      // not a refusal: "a command is missing, send `sequence` again"
+  version_mismatch = 10,  // the frame was of another protocol version; detail: the firmware's
 };
+inline constexpr uint8_t kLastNakReason = 10;
 
 struct Nak {
   HEADKIT_MESSAGE(0x31, "nak", reply)
@@ -226,13 +233,15 @@ struct Nak {
   uint8_t message_id = 0;
   uint8_t reason = 0;  // NakReason
   int32_t detail = 0;
+  uint32_t session_nonce = 0;
   template <class S, class V> static constexpr void fields(S& s, V& v) {
     v.field("sequence", s.sequence);
     v.field("message_id", s.message_id);
     v.field("reason", s.reason);
     v.field("detail", s.detail);
+    v.field("session_nonce", s.session_nonce);
   }
-  constexpr bool valid() const { return reason >= 1 && reason <= 9; }
+  constexpr bool valid() const { return reason >= 1 && reason <= kLastNakReason; }
 };
 
 // Three axes at up to 1 kHz, so it is packed to 33 bytes: per axis the position, the
