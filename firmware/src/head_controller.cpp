@@ -175,7 +175,12 @@ void HeadController::update_reference(Axis& a, uint32_t now_us) {
           a.pursuit_pending = false;
           a.state = AxisState::tracking;
         } else if (a.state == AxisState::stopping) {
-          finish_stop(a);
+          // The reference is at rest; the stop ends when the axis is too (or, at the
+          // latest, kStopSettle_ms later), so a braked or released axis is one at rest.
+          if (abs_f(a.observer.velocity()) <= kRestSpeed_rad_s ||
+              ++a.stop_settle_ticks * 1000u >= kStopSettle_ms * config_.loop_rate_hz) {
+            finish_stop(a);
+          }
         } else {
           a.state = AxisState::holding;
         }
@@ -283,6 +288,7 @@ void HeadController::stop_axis(Axis& a, AxisState then) {
     a.trajectory.plan_stop(a.observer.position(), 0.0f, stop_deceleration(index_of(a)));
   }
   a.trajectory_time_s = 0;
+  a.stop_settle_ticks = 0;
   a.state = AxisState::stopping;
   a.after_stop = then;
   a.pursuit_pending = false;

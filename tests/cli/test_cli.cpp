@@ -199,5 +199,23 @@ TEST(Cli, DemoRecoversEveryTarget) {
   }
 }
 
+// Issue 11, item 11: "" was 0, 0x10 was 16 deg, nan and -inf were taken (or misnamed):
+// every number at this interface is a finite decimal, checked before anything is sent.
+TEST(Cli, NumbersAreFiniteDecimalsEverywhereElseTheyAreNamed) {
+  const char* bad[] = {"''", "0x10", "nan", "inf", "1e", "1.5.2", "12abc", "' 3'"};
+  for (const char* b : bad) {
+    expect_one_line_error(run(std::string("--port /dev/null move ") + b + " 0 0"), "finite decimal number");
+  }
+  expect_one_line_error(run("--port /dev/null move -inf 0 0"), "'-inf' is not a finite decimal number");
+  expect_one_line_error(run("--port /dev/null move -NaN 0 0"), "is not a finite decimal number");
+  expect_one_line_error(run("--port /dev/null move 1 2 3 --wait --tolerance nan"), "'nan' is not a finite");
+  expect_one_line_error(run("--port /dev/null telemetry --seconds nan"), "'nan' is not a finite");
+  expect_one_line_error(run("--port /dev/null telemetry --rate 1.5"), "1.5");
+  expect_one_line_error(run("project left 0 0 1e999 0 0"), "");  // finite in form, not in value
+  // And the ordinary spellings still work.
+  const CliRun r = run("--json fk 1e1 -2.5 +3 0 .5 -0.25");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 }  // namespace
 }  // namespace headkit

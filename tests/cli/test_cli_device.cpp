@@ -147,6 +147,45 @@ TEST(CliDevice, StopLatchesAnEStopThatEnableClears) {
   EXPECT_NE(r.err.find("--axis must be all, alt, az-left or az-right, not 'neck'"), std::string::npos) << r.err;
 }
 
+// Issue 11, item 12: a move to an e-stopped head printed {"sent": true} and nothing moved.
+TEST(CliDevice, AMoveToAnEStoppedHeadFailsNamingItAndStopWaitsForEveryAxisToRest) {
+  DeviceProcess sim(DeviceProcess::Kind::sim);
+  CliRun r = run("--port " + sim.port() + " --json move 30 30 -30");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run("--port " + sim.port() + " --json stop");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(j["axes"][a]["state"], "estop");
+  r = run("--port " + sim.port() + " --json status");  // and braked, it stays at rest
+  j = nlohmann::json::parse(r.out);
+  for (int a = 0; a < 3; ++a) EXPECT_LT(std::fabs(j["axes"][a]["velocity_dps"].get<double>()), 1.0);
+  r = run("--port " + sim.port() + " --json move 5 5 5");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("e-stopped"), std::string::npos) << r.err;
+  r = run("--port " + sim.port() + " move 5 5 5 --wait");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("e-stopped"), std::string::npos) << r.err;
+}
+
+// Issue 11, item 10: a board name cut mid-character made `--json status` abort (SIGABRT).
+TEST(CliDevice, DeviceTextThatIsNotUtf8IsEscapedNeverFatal) {
+  DeviceProcess sim(DeviceProcess::Kind::sim, {"--board", "bad\xff\xfe\xe2\x82"});
+  CliRun r = run("--port " + sim.port() + " --json status");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["board"], "bad\\xFF\\xFE\\xE2\\x82");
+  r = run("--port " + sim.port() + " status");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("bad\\xFF"), std::string::npos) << r.out;
+  // The firmware itself never cuts a character: "abcdefghijklmn" and a euro sign are 17
+  // bytes for a 16-byte field, so the sign is left out whole.
+  DeviceProcess euro(DeviceProcess::Kind::sim, {"--board", "abcdefghijklmn\xe2\x82\xac"});
+  r = run("--port " + euro.port() + " --json status");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["board"], "abcdefghijklmn");
+}
+
 TEST(CliDevice, PortsListsWhatLibserialportSees) {
   const CliRun r = run("--json ports");
   ASSERT_EQ(r.exit_code, 0) << r.err;

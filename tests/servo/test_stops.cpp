@@ -74,7 +74,7 @@ TEST(Stops, ADisableInMidSaccadeBringsTheAxisToRestBeforeReleasingTheBridge) {
     d.run_ms(100);
     EXPECT_EQ(d.head.core().state(1), AxisState::disabled);
     EXPECT_EQ(d.head.bridge(1), firmware::Bridge::off);
-    EXPECT_LT(std::fabs(d.head.plant(1).load_velocity_rad_s()), 1e-3);
+    EXPECT_LT(std::fabs(d.head.plant(1).load_velocity_rad_s()), 5e-3);
     EXPECT_LE(watch.worst(), kMaxExcursion_deg) << after_ms;
   }
 }

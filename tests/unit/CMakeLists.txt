@@ -8,6 +8,7 @@ add_executable(headkit_host_tests
   test_gaze_hold.cpp
   test_gaze_jacobian.cpp
   test_head_geometry.cpp
+  test_device_text.cpp
   test_protocol_endpoint.cpp
   test_protocol_framing.cpp
   test_protocol_link.cpp

@@ -144,7 +144,8 @@ void add_device_commands(CLI::App& app, Context& ctx) {
     cmd->callback([&ctx, args] {
       auto head = connect_head(ctx, 1000);
       if (any_disabled(head->status())) head->enable();
-      head->move_to(args->target);
+      head->move_to(args->target);        // refuses a faulted or e-stopped head
+      head->confirm_targets_taken();      // and a target the firmware refused
       if (!args->wait) {
         Json doc{{"target_deg", args->target}, {"sent", true}};
         ctx.emit(doc, "target sent\n");
@@ -191,24 +192,26 @@ void add_device_commands(CLI::App& app, Context& ctx) {
       if (axes == "az-right" || axes == "az_right") return 4;
       throw InvalidArgument("--axis must be all, alt, az-left or az-right, not '" + axes + "'");
     };
-    // Each does one thing to the head, then prints its status.
+    // Each does one thing to the head and waits for the state it asks for (exit 1, naming
+    // the states and faults, if it does not come), then prints that status.
     auto motor_command = [&](const char* name, const char* help, bool takes_axis,
-                             std::function<void(device::HeadClient&, uint8_t)> action) {
+                             std::function<device::HeadStatus(device::HeadClient&, uint8_t)> action) {
       auto* cmd = app.add_subcommand(name, help);
       if (takes_axis) cmd->add_option("--axis", args->axes, "all | alt | az-left | az-right");
       cmd->callback([&ctx, args, mask_of, action] {
         auto head = connect_head(ctx, 200);
-        action(*head, mask_of(args->axes));
-        const device::HeadStatus st = head->status();
+        const device::HeadStatus st = action(*head, mask_of(args->axes));
         ctx.emit(status_json(st), status_text(st));
       });
     };
-    motor_command("enable", "switch the motors on; the axes hold where they are", true,
-                  [](device::HeadClient& h, uint8_t mask) { h.enable(mask); });
-    motor_command("disable", "switch the motors off (they coast)", true,
-                  [](device::HeadClient& h, uint8_t mask) { h.disable(mask); });
-    motor_command("stop", "emergency stop: every motor off at once, latched until `enable`", false,
-                  [](device::HeadClient& h, uint8_t) { h.estop(); });
+    motor_command("enable", "switch the motors on (clears a fault or e-stop); the axes hold where they are", true,
+                  [](device::HeadClient& h, uint8_t mask) { return h.enable(mask); });
+    motor_command("disable", "bring the axes to rest, then switch their motors off (they can be turned by hand)", true,
+                  [](device::HeadClient& h, uint8_t mask) { return h.disable(mask); });
+    motor_command("stop",
+                  "emergency stop: every axis decelerates to rest at its limit, then its winding is shorted "
+                  "(braked, unpowered), latched until `enable`",
+                  false, [](device::HeadClient& h, uint8_t) { return h.estop(); });
   }
   {
     struct Args {

@@ -32,6 +32,46 @@ std::vector<std::string> normalized_arguments(int argc, char** argv) {
   return args;
 }
 
+// Numbers at this interface are finite decimals: CLI11 alone takes "" as 0, "0x10" as 16
+// and "nan" or "inf" as themselves. `integer`: no fraction or exponent either.
+std::string strict_number_error(const std::string& s, bool integer) {
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t digits = 0;
+  while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  if (!integer && i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  }
+  bool ok = digits > 0;
+  if (ok && !integer && i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    std::size_t exponent = 0;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++exponent;
+    ok = exponent > 0;
+  }
+  if (ok && i == s.size()) return "";
+  return "'" + s + "' is not a finite " + (integer ? "whole number" : "decimal number");
+}
+
+// Every numeric option and argument of every command gets the strict check.
+void require_strict_numbers(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    // The type name, with any earlier check's description after a colon.
+    const std::string type = option->get_type_name().substr(0, option->get_type_name().find(':'));
+    const bool integer = type == "INT" || type == "UINT";
+    if (!integer && type != "FLOAT" && type != "NUMBER") continue;
+    option->check(CLI::Validator([integer](std::string& s) { return strict_number_error(s, integer); }, type, "strict"));
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) require_strict_numbers(*sub);
+}
+
+bool names_a_non_finite_number(std::string word) {
+  for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return word == "-inf" || word == "-infinity" || word == "-nan";
+}
+
 // "headkit loc2tool: ..." when the error happened inside a subcommand.
 std::string prefix_for(const CLI::App& app) {
   std::string prefix = "headkit";
@@ -43,7 +83,8 @@ std::string prefix_for(const CLI::App& app) {
 
 int main(int argc, char** argv) {
   CLI::App app{"headkit: kinematics, cameras and stereo for the Rochester two-camera head on a PUMA arm.\n"
-               "Angles in degrees, lengths in mm, pixels in the physical (column, row) order."};
+               "Angles in degrees, lengths in mm, pixels in the physical (column, row) order.",
+               "headkit"};
   app.set_version_flag("--version", "headkit 0.1.0");
   app.require_subcommand(1);
   app.fallthrough();
@@ -63,6 +104,15 @@ int main(int argc, char** argv) {
   headkit::cli::add_flash_command(app, ctx);
   headkit::cli::add_session_command(app, ctx);
   headkit::cli::add_tune_command(app, ctx);
+
+  require_strict_numbers(app);
+  // CLI11 takes "-inf" for an option and then misses an argument: name the real fault.
+  for (int i = 1; i < argc; ++i) {
+    if (names_a_non_finite_number(argv[i])) {
+      std::cerr << "headkit: '" << argv[i] << "' is not a finite decimal number\n";
+      return 2;
+    }
+  }
 
   // CLI11 would only say "a subcommand is required"; name the word it did not know.
   for (int i = 1; i < argc; ++i) {
@@ -94,9 +144,17 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << prefix_for(app) << one_line(e.what()) << "\n";
-    return e.get_exit_code() != 0 ? e.get_exit_code() : 2;
+    return 2;  // bad usage, whichever CLI11 error it was
   } catch (const headkit::Error& e) {
     std::cerr << prefix_for(app) << one_line(e.what()) << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    // Nothing escapes main: a library's own exception (JSON, the standard library) is
+    // still a message and an exit code, never an abort.
+    std::cerr << prefix_for(app) << "internal error: " << one_line(e.what()) << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << prefix_for(app) << "internal error of an unknown kind\n";
     return 1;
   }
   return 0;

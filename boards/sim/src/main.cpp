@@ -24,9 +24,10 @@ void on_signal(int) { g_stop = 1; }
 
 [[noreturn]] void usage(int status) {
   std::fprintf(status ? stderr : stdout,
-               "usage: headkit-sim [--loop-hz N] [--freeze-encoder AXIS --after-ms T]\n"
+               "usage: headkit-sim [--loop-hz N] [--freeze-encoder AXIS --after-ms T] [--board NAME]\n"
                "Runs the simulated head in real time on a pseudo-terminal and prints\n"
-               "`port: /dev/pts/N` first. AXIS is 0 (alt), 1 (az_left) or 2 (az_right).\n");
+               "`port: /dev/pts/N` first. AXIS is 0 (alt), 1 (az_left) or 2 (az_right).\n"
+               "NAME: the board name it reports (any bytes: a test of how hosts show them).\n");
   std::exit(status);
 }
 
@@ -44,6 +45,7 @@ long parse_long(const char* flag, const char* text, long lo, long hi) {
 
 int main(int argc, char** argv) {
   long loop_hz = 10000, freeze_axis = -1, freeze_after_ms = 0;
+  static std::string board = "headkit-sim";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") usage(0);
@@ -54,6 +56,8 @@ int main(int argc, char** argv) {
       freeze_axis = parse_long("--freeze-encoder", argv[++i], 0, 2);
     } else if (a == "--after-ms") {
       freeze_after_ms = parse_long("--after-ms", argv[++i], 0, 86400000);
+    } else if (a == "--board") {
+      board = argv[++i];
     } else {
       usage(2);
     }
@@ -75,7 +79,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  headkit::firmware::HeadConfig config = headkit::firmware::default_head_config("headkit-sim");
+  headkit::firmware::HeadConfig config = headkit::firmware::default_head_config(board.c_str());
   config.loop_rate_hz = static_cast<uint32_t>(loop_hz);
   headkit::sim::SimulatedHead head(config);
   std::fprintf(stderr, "headkit-sim: %ld Hz control loop, 3 axes, on %s\n", loop_hz, name);

@@ -1,5 +1,7 @@
 #include "headkit/device/head_client.hpp"
 
+#include "headkit/device/device_text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -50,8 +52,8 @@ double HeadClient::max_deg(int axis) const { return deg_of_steps(session_->ident
 HeadStatus HeadClient::status_of(const TelemetrySample& s) const {
   const Identify& id = session_->identity();
   HeadStatus st;
-  st.firmware = id.firmware_build.chars;
-  st.board = id.board.chars;
+  st.firmware = device_text(id.firmware_build);
+  st.board = device_text(id.board);
   st.protocol_version = id.protocol_version;
   st.loop_rate_hz = id.loop_rate_hz;
   for (int a = 0; a < kHeadAxes; ++a) {
@@ -79,16 +81,70 @@ HeadStatus HeadClient::status() {
   return status_of(latest_);
 }
 
-void HeadClient::disable(uint8_t axis_mask) {
+namespace {
+
+std::string states_and_faults(const HeadStatus& st) {
+  std::ostringstream m;
+  for (int a = 0; a < kHeadAxes; ++a) {
+    m << (a ? ", " : "") << st.axes[a].name << " " << axis_state_name(static_cast<uint8_t>(st.axes[a].state));
+  }
+  if (!st.faults.empty()) {
+    m << "; faults:";
+    for (const auto& f : st.faults) m << " " << f;
+  }
+  return m.str();
+}
+
+}  // namespace
+
+HeadStatus HeadClient::wait_for_state(uint8_t axis_mask, std::vector<AxisState> states,
+                                      std::chrono::milliseconds timeout, const std::string& what) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const HeadStatus st = status();
+    bool reached = true;
+    for (int a = 0; a < kHeadAxes; ++a) {
+      if (!(axis_mask & (1u << a))) continue;
+      reached = reached && std::find(states.begin(), states.end(), st.axes[a].state) != states.end();
+    }
+    if (reached) return st;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      throw DeviceFault(what + ": the head did not get there within " + std::to_string(timeout.count()) + " ms (" +
+                            states_and_faults(st) + ")",
+                        st.faults);
+    }
+  }
+}
+
+HeadStatus HeadClient::enable(uint8_t axis_mask) {
+  session_->enable(axis_mask);
+  return wait_for_state(axis_mask, {AxisState::holding, AxisState::moving, AxisState::tracking},
+                        std::chrono::milliseconds(500), "enable");
+}
+
+HeadStatus HeadClient::disable(uint8_t axis_mask) {
   Disable d;
   d.axis_mask = axis_mask;
   session_->command(d);
+  return wait_for_state(axis_mask, {AxisState::disabled}, std::chrono::milliseconds(1000), "disable");
 }
 
-void HeadClient::estop() {
+HeadStatus HeadClient::estop() {
   EStop e;
   e.reason = 1;
   session_->command(e);
+  return wait_for_state(7, {AxisState::estop}, std::chrono::milliseconds(1000), "estop");
+}
+
+void HeadClient::confirm_targets_taken() {
+  session_->command(Ping{});  // what the firmware said of the target arrives before this ack
+  const Session::FaultTally rejected = session_->fault_tally(FaultCode::target_rejected);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (rejected.count == rejected_seen_) return;
+  rejected_seen_ = rejected.count;
+  throw CommandRefused("the head refused the target (" + std::to_string(deg_of_steps(rejected.last_detail)) +
+                           " deg on an axis): beyond its limits as they stand now, or a path that would pass one",
+                       NakReason::beyond_limits);
 }
 
 void HeadClient::check_target(const AxisAngles_deg& target) const {
@@ -105,6 +161,25 @@ void HeadClient::check_target(const AxisAngles_deg& target) const {
 
 void HeadClient::move_to(const AxisAngles_deg& target) {
   check_target(target);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (received_ > 0) {
+      const HeadStatus st = status_of(latest_);
+      for (const auto& a : st.axes) {
+        if (a.state == AxisState::fault || a.state == AxisState::estop) {
+          throw DeviceFault("the head is " + std::string(a.state == AxisState::estop ? "e-stopped" : "faulted") + " (" +
+                                states_and_faults(st) + "): enable clears it; nothing was sent",
+                            st.faults);
+        }
+      }
+    }
+  }
+  // Outside our lock: the session's lock is taken before ours (its telemetry handler).
+  const uint32_t rejected = session_->fault_tally(FaultCode::target_rejected).count;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    rejected_seen_ = rejected;
+  }
   AxisTargets t;
   for (int a = 0; a < kHeadAxes; ++a) t.angle[a] = steps_of_deg(target[a]);
   remember_target(target);
@@ -135,9 +210,7 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
       const auto state = static_cast<AxisState>(s.telemetry.state[a]);
       if (state == AxisState::fault || state == AxisState::estop) {
         const HeadStatus st = status_of(s);
-        std::string names;
-        for (const auto& f : st.faults) names += (names.empty() ? "" : ", ") + f;
-        throw Error(std::string("the head faulted during the move (") + (names.empty() ? "estop" : names) + ")");
+        throw DeviceFault("the head faulted during the move (" + states_and_faults(st) + ")", st.faults);
       }
       if (state == AxisState::disabled) {
         throw Error(std::string(kAxisNames[a]) + " is disabled: enable the head before moving it");

@@ -86,6 +86,7 @@ class HeadController {
     float track_position_rad = 0, track_velocity_rad_s = 0, track_acceleration_rad_s2 = 0;
     uint32_t track_t0_us = 0, track_rx_us = 0;
     bool pursuit_pending = false;  // a catch-up saccade runs, then tracking
+    uint32_t stop_settle_ticks = 0;  // a stop's reference at rest, the axis not yet
     // Measurement and fault detection.
     int32_t counts = 0, stuck_counts = 0;
     uint32_t stuck_ticks = 0, stuck_hard_ticks = 0, stall_ticks = 0;
@@ -150,6 +151,8 @@ class HeadController {
   // times encoder_stuck_ms.
   static constexpr uint32_t kEncoderStuckFrictionFactor = 10;
   static constexpr uint32_t kDriveCheckTicks = 50;       // 5 ms at 10 kHz
+  static constexpr float kRestSpeed_rad_s = 0.01f;        // 0.6 deg/s: a stop has ended
+  static constexpr uint32_t kStopSettle_ms = 50;
   static constexpr float kDriveDeliveredShare = 0.4f;
   uint64_t tick_ns_sum_ = 0;
   uint32_t tick_ns_max_ = 0, tick_ns_count_ = 0;

@@ -39,6 +39,17 @@ struct HeadStatus {
   double host_time_us = 0;          // of the telemetry frame it came from
 };
 
+// The head is faulted or e-stopped (or faulted while asked to do something): what() names
+// the axes' states and the fault flags.
+class DeviceFault : public Error {
+ public:
+  DeviceFault(const std::string& what, std::vector<std::string> faults) : Error(what), faults_(std::move(faults)) {}
+  const std::vector<std::string>& faults() const { return faults_; }
+
+ private:
+  std::vector<std::string> faults_;
+};
+
 struct TelemetrySample {
   double host_time_us;      // its MCU stamp on the host clock (ClockSync): precise intervals
   double received_host_us;  // when the host got it: orders it against what the host sent
@@ -81,13 +92,25 @@ class HeadClient {
   // The head now, from a telemetry frame received after this call (DeviceTimeout if none
   // arrives within a second).
   HeadStatus status();
-  void enable(uint8_t axis_mask = 7) { session_->enable(axis_mask); }
-  void disable(uint8_t axis_mask = 7);
-  void estop();
-
+  // Each of these returns once the head reports the state it asked for, and throws
+  // DeviceFault (naming every axis's state and the faults) if that does not come within
+  // its time: enable, the axes holding (0.5 s); disable, the axes brought to rest and
+  // released (1 s); estop, every axis decelerated to rest and braked (1 s).
+  HeadStatus enable(uint8_t axis_mask = 7);
+  HeadStatus disable(uint8_t axis_mask = 7);
+  HeadStatus estop();
   // A saccade to these angles. InvalidArgument (naming the axis, the value and the limits)
-  // if any is not finite or beyond a soft limit: nothing is sent then.
+  // if any is not finite or beyond a soft limit, DeviceFault if an axis is faulted or
+  // e-stopped: nothing is sent then.
   void move_to(const AxisAngles_deg& target);
+  // After move_to or look: a round trip to the firmware, then CommandRefused naming the
+  // axis and angle if it refused a target since the call before (a limit narrowed by
+  // set_limits, a plan that would pass a limit).
+  void confirm_targets_taken();
+  // Waits until every axis in the mask is in one of `states` and returns that status;
+  // DeviceFault naming what it is instead after `timeout`.
+  HeadStatus wait_for_state(uint8_t axis_mask, std::vector<protocol::AxisState> states,
+                            std::chrono::milliseconds timeout, const std::string& what);
   // Waits until every axis holds within tolerance of the last move's target; throws
   // DeviceTimeout (naming the axes still off) or Error on a fault.
   MoveResult wait_settled(double tolerance_deg = 0.05, std::chrono::milliseconds timeout = std::chrono::seconds(3));
@@ -116,6 +139,7 @@ class HeadClient {
   bool recording_ = false;
   std::vector<TelemetrySample> recorded_;
   AxisAngles_deg target_deg_{};
+  uint32_t rejected_seen_ = 0;  // target_rejected reports already accounted for
   double target_sent_host_us_ = 0;
 };
 

@@ -11,9 +11,16 @@ namespace headkit::protocol {
 template <size_t N>
 struct Text {
   char chars[N + 1] = {};
+  // Copies s, cut to N bytes; a UTF-8 character that would be cut is left out whole.
   constexpr void set(const char* s) {
     size_t i = 0;
     for (; s[i] != 0 && i < N; ++i) chars[i] = s[i];
+    if (s[i] != 0 && (static_cast<unsigned char>(s[i]) & 0xC0) == 0x80) {
+      // The cut falls inside a character: back to its lead byte (at most 3 back).
+      size_t lead = i;
+      while (lead > 0 && i - lead < 3 && (static_cast<unsigned char>(chars[lead - 1]) & 0xC0) == 0x80) --lead;
+      i = lead > 0 ? lead - 1 : 0;
+    }
     for (; i <= N; ++i) chars[i] = 0;
   }
   constexpr bool operator==(const Text& o) const {
