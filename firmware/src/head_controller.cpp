@@ -508,10 +508,13 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
     }
     // Never faster than the axis goes, whatever the wire carried.
     const float v = clamp(rad_s_of(t.velocity[i]), -a.config.motion.max_velocity, a.config.motion.max_velocity);
-    // Acceleration feed-forward from successive streamed velocities.
+    // Acceleration feed-forward from successive streamed velocities; none for a target
+    // streamed at rest (velocity exactly 0: the end of a stream), which would otherwise be
+    // extrapolated on at the deceleration that stopped it.
     const float dt = static_cast<float>(static_cast<int32_t>(t0 - a.track_t0_us)) * 1e-6f;
-    const float accel =
-        (a.state == AxisState::tracking && dt > 1e-4f && dt < 0.05f) ? (v - a.track_velocity_rad_s) / dt : 0.0f;
+    const float accel = (a.state == AxisState::tracking && dt > 1e-4f && dt < 0.05f && t.velocity[i] != 0)
+                            ? (v - a.track_velocity_rad_s) / dt
+                            : 0.0f;
     // A velocity that jumps (a new stream) is no acceleration the axis could follow.
     a.track_acceleration_rad_s2 = clamp(accel, -a.config.motion.max_acceleration, a.config.motion.max_acceleration);
     a.track_position_rad = target[i];

@@ -7,7 +7,7 @@ gtest_discover_tests(headkit_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES T
 # (HEADKIT_QEMU_IMAGE: by default the arm preset's build in build/arm-cortex-m4).
 set(HEADKIT_QEMU_IMAGE "${PROJECT_SOURCE_DIR}/build/arm-cortex-m4/boards/qemu-an386/headkit_head_qemu.elf"
     CACHE FILEPATH "The QEMU head image the device integration tests run")
-add_executable(headkit_device_tests test_head_devices.cpp test_vision_session.cpp)
+add_executable(headkit_device_tests test_head_devices.cpp test_vision_session.cpp test_noisy_link.cpp)
 target_link_libraries(headkit_device_tests PRIVATE headkit::host headkit_device_process headkit_vision_session
                       GTest::gtest_main)
 add_dependencies(headkit_device_tests headkit-sim)

@@ -221,5 +221,21 @@ TEST(Stops, AnEncoderWiredBackwardsIsFoundWithinMillisecondsAndBraked) {
   EXPECT_LT(std::fabs(deg_of_rad(d.head.plant(2).load_angle_rad())), 2.0);
 }
 
+// Found by the noisy-link test: a stream ending with a target at rest (velocity 0) was
+// extrapolated on at the deceleration that stopped it, and the axis ran 3.6 deg past
+// where the stream ended before the pursuit timed out.
+TEST(Stops, APursuitStreamThatEndsAtRestEndsWhereItStopped) {
+  SimDriver d = enabled_head();
+  d.saccade(0, 10, 0);
+  d.run_ms(300);
+  for (int k = 0; k <= 50; ++k) {
+    d.pursue(1, 10 - 20 * k * 0.01, k < 50 ? -20 : 0);  // 20 deg/s down to 0 deg, then at rest there
+    d.run_ms(10);
+  }
+  d.run_ms(200);
+  EXPECT_EQ(d.head.core().state(1), AxisState::holding);
+  EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), 0.0, 0.05);
+}
+
 }  // namespace
 }  // namespace headkit::servo_test

@@ -78,7 +78,10 @@ struct AxisTargets {
   HEADKIT_MESSAGE(0x10, "axis_targets", setpoint)
   static constexpr uint8_t kHasVelocity = 1, kHasApplyTime = 2;
   int32_t angle[kAxes] = {};
-  int32_t velocity[kAxes] = {};  // feed-forward, when kHasVelocity
+  // Feed-forward, when kHasVelocity. The firmware extrapolates a pursuit target along it
+  // and along the acceleration of successive velocities; a velocity of exactly 0 says the
+  // target is at rest there (the end of a stream): no acceleration is extrapolated.
+  int32_t velocity[kAxes] = {};
   uint8_t flags = 0;
   // When kHasApplyTime: the MCU time (its low 24 bits, as in frame headers; within 8 s
   // of now) at which angle holds; with kHasVelocity the firmware extrapolates from there.
