@@ -71,3 +71,20 @@ def test_gaze_is_held_on_a_lab_point_while_the_arm_sways(head):
     assert without["rms_px"][0] > 3 * held["rms_px"][0]
     with pytest.raises(headkit.InvalidArgument, match="direction"):
         headkit.SwayMotion(robot.flange_in_lab(), [0, 0, 0], 500.0, [0, 0, 1], 1.0)
+
+
+def test_an_estop_brings_the_head_to_rest_and_a_move_then_names_it(head):
+    head.enable()
+    head.move_to([20.0, 20.0, -20.0])
+    head.estop()  # returns once every axis has decelerated to rest and is braked
+    assert all(a["state"] == "estop" for a in head.status()["axes"])
+    with pytest.raises(headkit.DeviceFault, match="e-stopped"):
+        head.move_to([0.0, 0.0, 0.0])
+    head.enable()
+    head.move_to([0.0, 0.0, 0.0])
+    head.wait_settled(0.05)
+
+
+def test_a_board_name_that_is_not_utf8_reaches_python_escaped():
+    with headkit.Simulator(args=["--board", "bad\udcff"]) as sim, headkit.HeadClient(sim.port) as client:
+        assert client.status()["board"] == "bad\\xFF"

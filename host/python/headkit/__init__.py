@@ -12,6 +12,7 @@ import subprocess
 from ._headkit import (  # noqa: F401  (the public API)
     BehindCamera,
     CommandRefused,
+    DeviceFault,
     DeviceLost,
     DeviceTimeout,
     Error,
@@ -19,7 +20,9 @@ from ._headkit import (  # noqa: F401  (the public API)
     Intrinsics,
     InvalidArgument,
     LinkBehind,
+    ProtocolError,
     RobotConfig,
+    SessionTakenOver,
     StereoRig,
     StereoStatus,
     SwayMotion,
@@ -36,19 +39,21 @@ from ._headkit import (  # noqa: F401  (the public API)
 class Simulator:
     """headkit-sim (the firmware core against the plant models) on a pty, for a `with` block.
 
-    The program is $HEADKIT_SIM, else headkit-sim on PATH. `port` is its pty.
+    The program is $HEADKIT_SIM, else headkit-sim on PATH. `port` is its pty. `args` go to
+    headkit-sim (fault injection, the board name it reports: see headkit-sim --help).
     """
 
-    def __init__(self, program=None, timeout_s=20.0):
+    def __init__(self, program=None, timeout_s=20.0, args=()):
         self.program = program or os.environ.get("HEADKIT_SIM") or shutil.which("headkit-sim")
         if not self.program:
             raise Error("headkit-sim not found: set HEADKIT_SIM or put it on PATH")
         self.timeout_s = timeout_s
+        self.args = list(args)
         self.port = None
         self._process = None
 
     def __enter__(self):
-        self._process = subprocess.Popen([self.program], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self._process = subprocess.Popen([self.program] + self.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         line = self._process.stdout.readline()  # its first line: "port: /dev/pts/N"
         if not line.startswith("port: "):
             self.__exit__(None, None, None)

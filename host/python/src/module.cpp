@@ -1,6 +1,7 @@
 // `import headkit`: the host library for Python vision programs. Angles are radians, as in
 // the C++ library, except the device session, which like HeadClient speaks degrees.
 #include "numpy_views.hpp"
+#include "headkit/device/head_client.hpp"
 #include "headkit/device/session.hpp"
 
 namespace py = pybind11;
@@ -14,7 +15,10 @@ PYBIND11_MODULE(_headkit, m) {
   py::register_exception<headkit::Unreachable>(m, "Unreachable", error.ptr());
   py::register_exception<headkit::device::DeviceTimeout>(m, "DeviceTimeout", error.ptr());
   py::register_exception<headkit::device::CommandRefused>(m, "CommandRefused", error.ptr());
-  py::register_exception<headkit::device::DeviceLost>(m, "DeviceLost", error.ptr());
+  auto lost = py::register_exception<headkit::device::DeviceLost>(m, "DeviceLost", error.ptr());
+  py::register_exception<headkit::device::SessionTakenOver>(m, "SessionTakenOver", lost.ptr());
+  py::register_exception<headkit::device::ProtocolError>(m, "ProtocolError", error.ptr());
+  py::register_exception<headkit::device::DeviceFault>(m, "DeviceFault", error.ptr());
   py::register_exception<headkit::device::LinkBehind>(m, "LinkBehind", error.ptr());
   headkit::python::bind_kinematics(m);
   headkit::python::bind_vision(m);
