@@ -34,6 +34,12 @@ T saturate(float v, float lo, float hi) {
   return static_cast<T>(v < lo ? lo : (v > hi ? hi : v));
 }
 
+// Motion limits below 1 % of the board's would plan saccades of hours (and a float clock
+// that stops advancing): refused.
+bool too_slow(const MotionLimits& m, const MotionLimits& board) {
+  return m.max_velocity < 0.01f * board.max_velocity || m.max_acceleration < 0.01f * board.max_acceleration;
+}
+
 constexpr uint16_t kLatchedFaults = fault_bit(FaultCode::encoder) | fault_bit(FaultCode::stall) |
                                     fault_bit(FaultCode::position_limit) | fault_bit(FaultCode::estop) |
                                     fault_bit(FaultCode::oscillation) | fault_bit(FaultCode::overspeed);
@@ -113,7 +119,14 @@ void HeadController::tick() {
     }
   }
 
-  if (board_.estop_input() && !(faults_ & fault_bit(FaultCode::estop))) estop(1);
+  // Level-triggered: while the input is asserted every axis is on its way to (or in) the
+  // e-stop, whatever was enabled since; reported on the edge only.
+  const bool estop_in = board_.estop_input();
+  if (estop_in) {
+    if (!estop_input_was_) estop(1);
+    stop_all(AxisState::estop);
+  }
+  estop_input_was_ = estop_in;
 
   bool moving = false;
   for (Axis& a : axes_) {
@@ -137,6 +150,10 @@ void HeadController::tick() {
       continue;
     }
     update_reference(a, now);
+    if (!driven(a)) {  // its stop ended this tick: released or braked from now on
+      board_.set_bridge(i, bridge_of(a.state), 0.0f);
+      continue;
+    }
     update_reach(a);
     a.output = a.controller.update(a.ref, a.observer.position(), a.observer.velocity(), velocity_bounds(i));
     check_axis_faults(i);
@@ -238,10 +255,14 @@ AxisController::VelocityBounds HeadController::velocity_bounds(int axis) const {
 }
 
 void HeadController::update_reach(Axis& a) {
-  // Back inside as far as the reference has come: the bound tightens, never loosens.
+  // Back inside as far as both the reference and the axis have come (the axis may trail
+  // its reference): the bound tightens, never loosens.
   const SoftLimits& soft = a.config.soft;
-  a.reach.min_rad = clamp(a.ref.position_rad, a.reach.min_rad, soft.min_rad);
-  a.reach.max_rad = clamp(a.ref.position_rad, soft.max_rad, a.reach.max_rad);
+  const float p = a.observer.position();
+  const float outermost_low = a.ref.position_rad < p ? a.ref.position_rad : p;
+  const float outermost_high = a.ref.position_rad > p ? a.ref.position_rad : p;
+  a.reach.min_rad = clamp(outermost_low, a.reach.min_rad, soft.min_rad);
+  a.reach.max_rad = clamp(outermost_high, soft.max_rad, a.reach.max_rad);
 }
 
 bool HeadController::start_saccade(int axis, float target_rad) { return start_saccade(axes_[axis], target_rad); }
@@ -570,6 +591,7 @@ NakReason HeadController::command(const SetLimits& m) {
       motion.max_velocity > factory.motion.max_velocity || motion.max_acceleration > factory.motion.max_acceleration) {
     return NakReason::beyond_limits;
   }
+  if (too_slow(motion, factory.motion)) return NakReason::out_of_range;
   // ... and take effect only where the axis is inside them, and the motion under way
   // already respects them: a saccade or stop whose whole path lies inside, a pursuit
   // whose reference can stop inside.
@@ -611,6 +633,7 @@ NakReason HeadController::command(const SetTrajectory& m) {
       motion.max_acceleration > factory.motion.max_acceleration) {
     return NakReason::beyond_limits;
   }
+  if (too_slow(motion, factory.motion)) return NakReason::out_of_range;
   // A saccade under way keeps its plan (inside the soft limits whatever these are); stops
   // decelerate at the board's limit, never at these.
   axes_[m.axis].config.motion = motion;
@@ -619,6 +642,14 @@ NakReason HeadController::command(const SetTrajectory& m) {
 
 NakReason HeadController::command(const Enable& m) {
   if (board_.estop_input()) return NakReason::faulted;
+  // A braked or released axis still moving (an overspeed just braked, a coasting axis)
+  // would be caught by the loop only where it is: past where it was. Wait for rest.
+  for (int i = 0; i < kAxisCount; ++i) {
+    const Axis& a = axes_[i];
+    if ((m.axis_mask & (1u << i)) && !driven(a) && abs_f(a.observer.velocity()) > kRestSpeed_rad_s) {
+      return NakReason::not_at_rest;
+    }
+  }
   for (int i = 0; i < kAxisCount; ++i) {
     if (!(m.axis_mask & (1u << i))) continue;
     Axis& a = axes_[i];

@@ -36,7 +36,7 @@ TEST(CliDevice, StatusPrintsFirmwareProtocolAxesAndFaults) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["firmware"], "headkit-fw 0.5.0");
-  EXPECT_EQ(j["protocol"], 1);
+  EXPECT_EQ(j["protocol"], 2);
   ASSERT_EQ(j["axes"].size(), 3u);
   EXPECT_EQ(j["axes"][0]["name"], "alt");
   EXPECT_EQ(j["axes"][1]["name"], "az_left");

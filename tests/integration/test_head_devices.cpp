@@ -136,13 +136,12 @@ TEST_P(HeadDevice, AHostOfAnotherSchemaCannotEnableTheMotors) {
   } catch (const CommandRefused& r) {
     EXPECT_EQ(r.reason(), protocol::NakReason::schema_mismatch);
   }
-  // Nor anything else but identify, ping and stats (issue 11, item 5).
-  protocol::EStop stop;
-  EXPECT_THROW(head->session().command(stop), CommandRefused);
+  // Nor anything else but identify, ping, stats and stopping (issue 11, item 5).
   protocol::TelemetryRequest telemetry;
   telemetry.rate_hz = 100;
   EXPECT_THROW(head->session().command(telemetry), CommandRefused);
   EXPECT_NO_THROW(head->session().request_stats());
+  EXPECT_THROW(head->status(), CommandRefused);  // no telemetry for it, and it says why
   head.reset();
   auto matching = connect();
   for (const auto& a : matching->status().axes) EXPECT_EQ(a.state, protocol::AxisState::disabled);

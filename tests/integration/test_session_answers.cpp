@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "channel_transport.hpp"
 #include "headkit/device/session.hpp"
 #include "headkit/protocol/firmware_endpoint.hpp"
 
@@ -42,18 +43,7 @@ class Queue {
   std::deque<uint8_t> bytes_;
 };
 
-class HostEnd : public Transport {
- public:
-  HostEnd(Queue& in, Queue& out) : in_(in), out_(out) {}
-  size_t read(uint8_t* b, size_t n, int timeout_ms) override { return in_.read(b, n, timeout_ms); }
-  void write(const uint8_t* b, size_t n) override { out_.write(b, n); }
-  const std::string& name() const override { return name_; }
-
- private:
-  Queue& in_;
-  Queue& out_;
-  std::string name_ = "memory";
-};
+using HostEnd = ChannelTransport<Queue>;
 
 struct QuietHead {
   void identify(Identify& id) { id.receive_window = 8; }
@@ -200,13 +190,13 @@ TEST(SessionAnswers, AHeadOfAnotherVersionIsNamedInTheTimeout) {
       const size_t n = from_host.read(buf, sizeof buf, 1);
       for (size_t i = 0; i < n; ++i) {
         if (!d.push(buf[i])) continue;
-        Nak k;  // what a version-2 firmware would say, in its version
+        Nak k;  // what a firmware of the next version would say, in its version
         k.sequence = d.header().sequence;
         k.reason = static_cast<uint8_t>(NakReason::version_mismatch);
-        k.detail = 2;
+        k.detail = kProtocolVersion + 1;
         uint8_t p[kMaxPayloadSize], w[kMaxWireSize];
         const size_t m = encode_payload(k, p);
-        to_host.write(w, encode_frame({2, Nak::kId, 1, 0, 0}, p, m, w, sizeof w));
+        to_host.write(w, encode_frame({kProtocolVersion + 1, Nak::kId, 1, 0, 0}, p, m, w, sizeof w));
       }
     }
   });
@@ -216,7 +206,9 @@ TEST(SessionAnswers, AHeadOfAnotherVersionIsNamedInTheTimeout) {
     Session s(std::make_unique<HostEnd>(to_host, from_host), o);
     ADD_FAILURE() << "a head of another version was taken as this one's";
   } catch (const DeviceTimeout& e) {
-    EXPECT_NE(std::string(e.what()).find("protocol version 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("protocol version " + std::to_string(kProtocolVersion + 1)),
+              std::string::npos)
+        << e.what();
   }
   running = false;
   other.join();

@@ -10,6 +10,7 @@
 #include <random>
 #include <thread>
 
+#include "channel_transport.hpp"
 #include "headkit/device/session.hpp"
 #include "headkit/protocol/firmware_endpoint.hpp"
 
@@ -62,18 +63,7 @@ class Channel {
   std::deque<uint8_t> queue_;
 };
 
-class HostEnd : public Transport {
- public:
-  HostEnd(Channel& in, Channel& out) : in_(in), out_(out) {}
-  size_t read(uint8_t* b, size_t n, int timeout_ms) override { return in_.read(b, n, timeout_ms); }
-  void write(const uint8_t* b, size_t n) override { out_.write(b, n); }
-  const std::string& name() const override { return name_; }
-
- private:
-  Channel& in_;
-  Channel& out_;
-  std::string name_ = "faulty-link";
-};
+using HostEnd = ChannelTransport<Channel>;
 
 struct Recorder {
   std::mutex mutex;
@@ -116,7 +106,7 @@ void run(Faults faults, int commands, uint64_t seed) {
   try {
     SessionOptions options;
     options.command_timeout = std::chrono::milliseconds(20000);
-    Session session(std::make_unique<HostEnd>(to_host, to_device), options);
+    Session session(std::make_unique<HostEnd>(to_host, to_device, "faulty-link"), options);
     for (int i = 0; i < commands; ++i) {
       SetGains g;
       g.velocity_kp = i;

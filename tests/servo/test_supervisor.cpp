@@ -171,8 +171,9 @@ TEST(Supervisor, AHostOfAnotherSchemaCannotEnableTheMotors) {
 }
 
 // Issue 11, item 5: after a matching host enabled the head, a host of another schema
-// took the session and moved it. Now it is obeyed in nothing but identify, ping, stats and
-// the schema request.
+// took the session and moved it. Now it is obeyed in nothing but identify, ping, stats,
+// the schema request, and what only takes motion away (e-stop, disable: any host must be
+// able to stop the head).
 TEST(Supervisor, AHostOfAnotherSchemaIsObeyedInNothingOnceItTakesTheSession) {
   SimDriver d;
   d.handshake();
@@ -195,10 +196,6 @@ TEST(Supervisor, AHostOfAnotherSchemaIsObeyedInNothingOnceItTakesTheSession) {
   SetTrajectory trajectory;
   trajectory.axis = 1, trajectory.max_velocity = 10, trajectory.max_acceleration = 10;
   EXPECT_TRUE(refused(trajectory));
-  EXPECT_TRUE(refused(EStop{}));
-  Disable disable;
-  disable.axis_mask = 7;
-  EXPECT_TRUE(refused(disable));
   TelemetryRequest telemetry;
   telemetry.rate_hz = 100;
   EXPECT_TRUE(refused(telemetry));
@@ -211,7 +208,72 @@ TEST(Supervisor, AHostOfAnotherSchemaIsObeyedInNothingOnceItTakesTheSession) {
     EXPECT_EQ(d.head.core().state(a), AxisState::holding);
     EXPECT_NEAR(deg_of_rad(d.head.plant(a).load_angle_rad()), 5.0, 0.05);
   }
-  EXPECT_EQ(d.head.core().faults() & fault_bit(FaultCode::estop), 0);
+  // But its e-stop is obeyed: an older or newer headkit can always stop the head.
+  EXPECT_TRUE(d.command(EStop{}));
+  d.run_ms(200);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(d.head.core().state(a), AxisState::estop);
+  EXPECT_TRUE(d.unpowered_at_rest());
+}
+
+// Found by review: the e-stop input acted only while the e-stop fault bit was clear, so
+// after an e-stop and an enable of one axis (the bit still set for the others) pressing
+// the input did nothing to the axis enabled.
+TEST(Supervisor, TheEStopInputStopsEveryAxisWheneverItIsAsserted) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  ASSERT_TRUE(d.command(EStop{}));
+  d.run_ms(100);
+  Enable alt;
+  alt.axis_mask = 1;
+  ASSERT_TRUE(d.command(alt));
+  EXPECT_EQ(d.head.core().state(0), AxisState::holding);
+  d.saccade(20, 0, 0);
+  d.run_ms(20);
+  d.head.set_estop(true);
+  d.run_ms(100);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(d.head.core().state(a), AxisState::estop) << a;
+  EXPECT_TRUE(d.unpowered_at_rest());
+  d.head.set_estop(false);
+}
+
+// Found by review: an enable of a braked axis still moving held it where it was seen,
+// so the loop caught it only past there. Refused until it is at rest.
+TEST(Supervisor, AnEnableOfAnAxisStillMovingIsRefusedUntilItRests) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  ASSERT_TRUE(d.command(EStop{}));
+  d.run_ms(100);
+  d.head.plant(1).knock(8.0f);  // braked, but knocked turning at 460 deg/s
+  d.run_ms(0.5);
+  ASSERT_GT(std::fabs(d.head.core().velocity_rad_s(1)), 0.5f);
+  Enable e;
+  e.axis_mask = 7;
+  EXPECT_FALSE(d.command(e));
+  EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::not_at_rest));
+  d.run_ms(300);  // the shorted winding brings it to rest
+  EXPECT_TRUE(d.command(e));
+  EXPECT_EQ(d.head.core().state(1), AxisState::holding);
+}
+
+// Found by review: set_trajectory took 1 step/ms (8e-5 deg/s); a saccade then planned
+// for hours, and the float clock stopped advancing before it ended.
+TEST(Supervisor, MotionLimitsBelowAHundredthOfTheBoardsAreRefused) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  SetTrajectory crawl;
+  crawl.axis = 1;
+  crawl.max_velocity = 1;
+  crawl.max_acceleration = 1;
+  EXPECT_FALSE(d.command(crawl));
+  EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::out_of_range));
+  SetLimits limits;
+  limits.axis = 1, limits.min_angle = steps_of_deg(-10), limits.max_angle = steps_of_deg(10);
+  limits.max_velocity = 1, limits.max_acceleration = 1;
+  EXPECT_FALSE(d.command(limits));
+  EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::out_of_range));
 }
 
 TEST(Supervisor, TheEStopInputStopsAndBrakesEverythingUntilReleasedAndReEnabled) {

@@ -132,9 +132,9 @@ TEST(FirmwareEndpoint, AHostOfAnotherSchemaCannotEnableTheMotors) {
   EXPECT_TRUE(reported);
 }
 
-// Issue 11, item 5: the schema check gated only Enable; a mismatched host's gains, limits,
-// e-stop and setpoints were obeyed.
-TEST(FirmwareEndpoint, AHostOfAnotherSchemaIsObeyedInNothingButIdentifyPingStatsAndSchema) {
+// Issue 11, item 5: the schema check gated only Enable; a mismatched host's gains, limits
+// and setpoints were obeyed. Only what takes motion away still is (e-stop, disable).
+TEST(FirmwareEndpoint, AHostOfAnotherSchemaIsObeyedInNothingButIdentifyPingStatsSchemaAndStopping) {
   Fixture f;
   f.handshake(kSchemaHash ^ 1);
   f.replies();
@@ -150,10 +150,6 @@ TEST(FirmwareEndpoint, AHostOfAnotherSchemaIsObeyedInNothingButIdentifyPingStats
   SetTrajectory t;
   t.max_velocity = 1, t.max_acceleration = 1;
   EXPECT_TRUE(refused(t));
-  EXPECT_TRUE(refused(EStop{}));
-  Disable d;
-  d.axis_mask = 1;
-  EXPECT_TRUE(refused(d));
   TelemetryRequest r;
   EXPECT_TRUE(refused(r));
   EXPECT_EQ(f.handler.gains, 0);
@@ -164,11 +160,17 @@ TEST(FirmwareEndpoint, AHostOfAnotherSchemaIsObeyedInNothingButIdentifyPingStats
   f.send(fix, 1);
   EXPECT_EQ(f.handler.setpoints, 0);
   EXPECT_EQ(f.fw.refused_setpoints(), 2u);
-  // What it may do: ping, stats, schema.
-  for (const auto& m : {Ping::kId, StatsRequest::kId, SchemaRequest::kId}) {
+  // What it may do: ping, stats, schema, e-stop, disable.
+  for (const auto& m : {Ping::kId, StatsRequest::kId, SchemaRequest::kId, EStop::kId, Disable::kId}) {
     if (m == Ping::kId) f.command(Ping{});
     if (m == StatsRequest::kId) f.command(StatsRequest{});
     if (m == SchemaRequest::kId) f.command(SchemaRequest{});
+    if (m == EStop::kId) f.command(EStop{});
+    if (m == Disable::kId) {
+      Disable d;
+      d.axis_mask = 1;
+      f.command(d);
+    }
     bool acked = false;
     for (const auto& [id, p] : f.replies()) acked |= id == Ack::kId;
     EXPECT_TRUE(acked) << int(m);
@@ -251,6 +253,16 @@ TEST(FirmwareEndpoint, AFrameOfAnotherVersionIsCountedAndAnsweredWithTheFirmware
     }
   }
   EXPECT_EQ(st.rx_bad_version, 1u);
+  // A stream of them is answered at most once per 100 ms (review: no reply storm).
+  for (int frame = 0; frame < 50; ++frame) {
+    for (size_t i = 0; i < w; ++i) f.fw.on_byte(wire[i], 2000 + frame * 1000);
+  }
+  int naks = 0;
+  for (const auto& [id, p] : f.replies()) naks += id == Nak::kId;
+  EXPECT_EQ(naks, 0);  // all within 100 ms of the first answer
+  for (size_t i = 0; i < w; ++i) f.fw.on_byte(wire[i], 200000);
+  for (const auto& [id, p] : f.replies()) naks += id == Nak::kId;
+  EXPECT_EQ(naks, 1);
 }
 
 TEST(FirmwareEndpoint, BadCommandsGetSpecificNaks) {

@@ -34,6 +34,9 @@ std::unique_ptr<HeadClient> HeadClient::open(const std::string& port, uint16_t t
 
 HeadClient::HeadClient(std::unique_ptr<Session> session, uint16_t telemetry_hz)
     : session_(std::move(session)), telemetry_period_us_(1e6 / std::max<uint16_t>(telemetry_hz, 1)) {
+  // A head of another schema takes no telemetry request from this host (nothing but
+  // identify, ping, stats and stopping): the client opens, and status() says why not.
+  if (!session_->schema_matches()) return;
   // The raw pointer: while ~HeadClient resets session_, the I/O thread may still call this.
   Session* const raw_session = session_.get();
   session_->subscribe_telemetry(telemetry_hz, [this, raw_session](const Telemetry& t, double host_time_us) {
@@ -73,9 +76,14 @@ HeadStatus HeadClient::status_of(const TelemetrySample& s) const {
 }
 
 HeadStatus HeadClient::status() {
+  if (!session_->schema_matches()) {
+    throw CommandRefused("no status from this head: " + session_->schema_differences(), NakReason::schema_mismatch);
+  }
   std::unique_lock<std::mutex> lock(mutex_);
   const uint64_t seen = received_;
   if (!fresh_.wait_for(lock, std::chrono::seconds(1), [&] { return received_ > seen; })) {
+    lock.unlock();
+    session_->throw_if_lost();  // taken over or gone: say that, not "no telemetry"
     throw DeviceTimeout("no telemetry from the head within 1 s (is it running, and this its port?)");
   }
   return status_of(latest_);

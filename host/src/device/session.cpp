@@ -33,6 +33,7 @@ const char* nak_reason_name(NakReason r) {
     case NakReason::not_synced: return "no session (handshake first)";
     case NakReason::resend: return "resend";
     case NakReason::version_mismatch: return "the frame was of another protocol version";
+    case NakReason::not_at_rest: return "an axis is still moving: enable it once it has come to rest";
   }
   return "unknown reason";
 }
@@ -159,6 +160,10 @@ void Session::enable(uint8_t axis_mask) {
   command(e);
 }
 
+void Session::throw_if_lost() const {
+  if (lost_) throw_lost();
+}
+
 void Session::throw_lost() const {
   if (taken_over_) throw SessionTakenOver(last_error());
   throw DeviceLost(last_error());
@@ -223,10 +228,15 @@ void Session::finish(uint16_t sequence, Sender::Outcome outcome, uint8_t reason)
 }
 
 void Session::mark_taken_over(uint32_t other_nonce) {
-  char nonce[16];
-  std::snprintf(nonce, sizeof nonce, "%08x", other_nonce);
-  set_error("another host (session " + std::string(nonce) + ") took the head over; reconnect() takes it back");
-  taken_over_ = true;
+  if (other_nonce == 0) {
+    // No session at all: the firmware restarted (a reset, a power cycle) and knows none.
+    set_error("the head restarted and its session ended; reconnect() starts a new one");
+  } else {
+    char nonce[16];
+    std::snprintf(nonce, sizeof nonce, "%08x", other_nonce);
+    set_error("another host (session " + std::string(nonce) + ") took the head over; reconnect() takes it back");
+    taken_over_ = true;
+  }
   lost_ = true;
   changed_.notify_all();
 }

@@ -141,6 +141,7 @@ class HeadController {
   uint16_t events_ = 0;         // reported in the next telemetry frame, then cleared
   uint32_t last_host_frames_ = 0, last_host_us_ = 0;
   bool watchdog_fired_ = false;
+  bool estop_input_was_ = false;
   uint32_t telemetry_period_ticks_ = 0, telemetry_countdown_ = 0;
   uint32_t last_rx_errors_ = 0;
   uint32_t tick_count_ = 0, overruns_ = 0;

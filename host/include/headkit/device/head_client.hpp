@@ -90,7 +90,8 @@ class HeadClient {
   double max_deg(int axis) const;
 
   // The head now, from a telemetry frame received after this call (DeviceTimeout if none
-  // arrives within a second).
+  // arrives within a second; CommandRefused from a head of another schema, which sends
+  // this host no telemetry).
   HeadStatus status();
   // Each of these returns once the head reports the state it asked for, and throws
   // DeviceFault (naming every axis's state and the faults) if that does not come within

@@ -150,6 +150,8 @@ class Session {
   // of mcu_time_at().
   int64_t host_time_us() const { return now_us(); }
   bool connected() const { return !lost_; }
+  // Throws what ended the session (SessionTakenOver, DeviceLost), if it has ended.
+  void throw_if_lost() const;
   std::string last_error() const;
   uint32_t retransmissions() const;
 
@@ -172,7 +174,8 @@ class Session {
   // With mutex_ held: sends what is due; false (and the session lost) if the port failed.
   bool service_sender();
   void mark_lost(const DeviceLost& e);
-  // With mutex_ held: an answer carried another session's nonce after ours had started.
+  // With mutex_ held: an answer carried another session's nonce after ours had started
+  // (nonce 0: the firmware restarted and has no session).
   void mark_taken_over(uint32_t other_nonce);
   [[noreturn]] void throw_lost() const;
   // With mutex_ held: whether an ack or nak is this session's, and names the command it

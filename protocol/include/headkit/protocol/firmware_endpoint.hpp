@@ -1,9 +1,9 @@
 // The firmware's end of the link, portable: bytes in, frames out. It runs every command
 // exactly once and in order (CommandReceiver), answers each with an ack or a specific nak,
 // applies the newest setpoint only (SetpointFilter), obeys nothing from a host whose
-// schema differs (it may only identify, ping and ask for stats or the schema: every other
-// command is refused with schema_mismatch and its setpoints are dropped and counted), and
-// counts everything for the stats. The firmware core supplies a
+// schema differs but what takes motion away (it may identify, ping, ask for stats or the
+// schema, e-stop and disable: every other command is refused with schema_mismatch and its
+// setpoints are dropped and counted), and counts everything for the stats. The firmware core supplies a
 // Handler and a transmit function; nothing here allocates.
 //
 // Handler interface (static, so no virtual calls in the control loop):
@@ -36,8 +36,13 @@ class FirmwareEndpoint {
     }
     // A frame of another protocol version: tell its sender which version this is (the
     // version nibble sits where every version has it), and obey nothing in it.
+    // At most one such answer per kForeignReplyInterval_us: a stream of them must not
+    // crowd out telemetry, nor two such endpoints answer each other forever.
     FrameHeader foreign;
-    if (rx_.take_foreign_frame(foreign)) {
+    if (rx_.take_foreign_frame(foreign) &&
+        (!answered_foreign_ || now_us - last_foreign_reply_us_ >= kForeignReplyInterval_us)) {
+      answered_foreign_ = true;
+      last_foreign_reply_us_ = now_us;
       reply_nak(foreign.sequence, foreign.message_id, NakReason::version_mismatch, kProtocolVersion, false);
     }
   }
@@ -153,6 +158,10 @@ class FirmwareEndpoint {
     return NakReason{};
   }
   NakReason execute(const Ping&) { return NakReason{}; }
+  // What only takes motion away is obeyed from anyone on the wire: a host of another
+  // schema (an older or newer headkit) can always stop the head.
+  NakReason execute(const EStop& m) { return handler_.command(m); }
+  NakReason execute(const Disable& m) { return handler_.command(m); }
   template <class M>
   NakReason execute(const M& m) {
     if (!host_schema_ok_) return NakReason::schema_mismatch;  // a host that may read the wire otherwise
@@ -251,6 +260,9 @@ class FirmwareEndpoint {
   uint16_t reply_sequence_ = 0, telemetry_sequence_ = 0, event_sequence_ = 0;
   uint32_t naks_sent_ = 0;
   uint32_t refused_setpoints_ = 0;  // from a host whose schema differs
+  static constexpr uint32_t kForeignReplyInterval_us = 100000;
+  bool answered_foreign_ = false;
+  uint32_t last_foreign_reply_us_ = 0;
 };
 
 }  // namespace headkit::protocol

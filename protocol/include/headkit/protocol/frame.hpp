@@ -16,7 +16,8 @@
 
 namespace headkit::protocol {
 
-inline constexpr uint8_t kProtocolVersion = 1;
+// 2 since issue 11: the leading delimiter, and acks and naks carrying the session nonce.
+inline constexpr uint8_t kProtocolVersion = 2;
 inline constexpr size_t kHeaderSize = 7;
 inline constexpr size_t kCrcSize = 4;
 inline constexpr size_t kMaxFrameSize = 254;  // header + payload + CRC, before stuffing

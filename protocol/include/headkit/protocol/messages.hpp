@@ -227,8 +227,9 @@ enum class NakReason : uint8_t {
   not_synced = 8,  // no session: the host must handshake (identify with the sync flag)
   resend = 9,      // not a refusal: "a command is missing, send `sequence` again"
   version_mismatch = 10,  // the frame was of another protocol version; detail: the firmware's
+  not_at_rest = 11,       // enable of an axis still moving (braked or released): wait for rest
 };
-inline constexpr uint8_t kLastNakReason = 10;
+inline constexpr uint8_t kLastNakReason = 11;
 
 struct Nak {
   HEADKIT_MESSAGE(0x31, "nak", reply)

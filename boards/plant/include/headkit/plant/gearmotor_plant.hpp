@@ -37,6 +37,8 @@ class GearmotorPlant {
   void set_angle(float joint_rad);  // both sides, at rest, teeth in the middle of the gap
   // Fault injection for tests: the encoder reads this count forever.
   void freeze_encoder() { encoder_frozen_ = true, frozen_counts_ = encoder_counts(); }
+  // For tests: a knock that sets the whole axis turning at this speed.
+  void knock(float joint_velocity_rad_s) { motor_velocity_ = load_velocity_ = joint_velocity_rad_s; }
   // Fault injection for tests: the encoder's A and B channels swapped (it counts backwards).
   void reverse_encoder() { encoder_reversed_ = !encoder_reversed_; }
 
