@@ -2,8 +2,9 @@
 # The whole test suite: install what is missing, then
 #   0. the Cortex-M4 cross build first (the QEMU head image the device tests run, the
 #      STM32F405 image with its size check);
-#   1. Release build, every GoogleTest suite, CLI contract, compile-fail and package tests,
-#      the device tests against headkit-sim and the QEMU image;
+#   1. Release build, every GoogleTest suite (the randomised safety property test of the
+#      soft limits and stops among them), CLI contract, compile-fail and package tests, the
+#      device tests against headkit-sim and the QEMU image (the noisy-link test among them);
 #   2. the same suite again built with AddressSanitizer + UndefinedBehaviorSanitizer, and the
 #      protocol's libFuzzer target for a bounded minute;
 #   3. the freestanding parts (shared/, protocol/, firmware/) cross-built for Cortex-M3 and

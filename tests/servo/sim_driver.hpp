@@ -82,6 +82,17 @@ class SimDriver {
     e.axis_mask = 7;
     return command(e);
   }
+  // A set_limits message in degrees (deg/s, deg/s^2).
+  static SetLimits limits_deg(int axis, double min_deg, double max_deg, double max_dps = 300.0,
+                              double max_dps2 = 10000.0) {
+    SetLimits m;
+    m.axis = static_cast<uint8_t>(axis);
+    m.min_angle = steps_of_deg(min_deg);
+    m.max_angle = steps_of_deg(max_deg);
+    m.max_velocity = protocol::steps_per_ms_of_dps(max_dps);
+    m.max_acceleration = protocol::steps_per_ms2_of_dps2(max_dps2);
+    return m;
+  }
   void saccade(double alt_deg, double azl_deg, double azr_deg) {
     AxisTargets t;
     t.angle[0] = steps_of_deg(alt_deg);

@@ -155,12 +155,7 @@ TEST(Stops, LimitsThatTheMotionUnderWayWouldBreakAreRefused) {
   ASSERT_TRUE(d.command(slow));
   d.saccade(0, 30, 0);
   d.run_ms(100);
-  SetLimits narrow;
-  narrow.axis = 1;
-  narrow.min_angle = steps_of_deg(-10);
-  narrow.max_angle = steps_of_deg(10);
-  narrow.max_velocity = protocol::steps_per_ms_of_dps(300.0);
-  narrow.max_acceleration = protocol::steps_per_ms2_of_dps2(10000.0);
+  const SetLimits narrow = SimDriver::limits_deg(1, -10, 10);
   EXPECT_FALSE(d.command(narrow));
   EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::beyond_limits));
   for (int i = 0; i < 15; ++i) d.command(Ping{}), d.run_ms(100);  // the host stays

@@ -71,12 +71,7 @@ TEST(Supervisor, ATargetBeyondASoftLimitIsRefusedAndNeverDriven) {
   EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), 10.0, 0.05);
   EXPECT_NEAR(deg_of_rad(d.head.plant(2).load_angle_rad()), 0.0, 0.05);
   // Narrowed limits are enforced too, and cannot be widened past the board's.
-  SetLimits narrow;
-  narrow.axis = 2;
-  narrow.min_angle = steps_of_deg(-5);
-  narrow.max_angle = steps_of_deg(5);
-  narrow.max_velocity = protocol::steps_per_ms_of_dps(300.0);
-  narrow.max_acceleration = protocol::steps_per_ms2_of_dps2(10000.0);
+  const SetLimits narrow = SimDriver::limits_deg(2, -5, 5);
   ASSERT_TRUE(d.command(narrow));
   d.saccade(0, 10, 6);
   d.run_ms(100);
