@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(headkit VERSION 0.1.0 LANGUAGES CXX C
+project(headkit VERSION 0.6.0 LANGUAGES CXX C
         DESCRIPTION "Kinematics, fixed-point head math and firmware for a two-camera robot head on a PUMA arm")
 
 set(CMAKE_CXX_STANDARD 17)

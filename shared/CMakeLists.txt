@@ -4,4 +4,10 @@
 headkit_freestanding_library(headkit_shared src/head_fixed.cpp src/freestanding_check.cpp)
 add_library(headkit::shared ALIAS headkit_shared)
 
+# The one version, as a header: headkit/shared/version.hpp.
+set(HEADKIT_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+configure_file(version/version.hpp.in ${HEADKIT_GENERATED_INCLUDE}/headkit/shared/version.hpp @ONLY)
+target_include_directories(headkit_shared PUBLIC $<BUILD_INTERFACE:${HEADKIT_GENERATED_INCLUDE}>)
+
 install(DIRECTORY include/ DESTINATION include)
+install(FILES ${HEADKIT_GENERATED_INCLUDE}/headkit/shared/version.hpp DESTINATION include/headkit/shared)

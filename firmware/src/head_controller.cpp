@@ -2,6 +2,7 @@
 
 #include "headkit/firmware/pursuit_governor.hpp"
 #include "headkit/shared/encoder.hpp"
+#include "headkit/shared/version.hpp"
 
 #include <math.h>
 
@@ -468,7 +469,7 @@ void HeadController::send_telemetry() {
 // ---- the endpoint's handler ----
 
 void HeadController::identify(Identify& id) {
-  id.firmware_build.set("headkit-fw 0.5.0");
+  id.firmware_build.set("headkit-fw " HEADKIT_VERSION_STRING);
   id.board.set(config_.board_name);
   id.axis_count = kAxisCount;
   id.axis_name_0.set(axes_[0].config.name);

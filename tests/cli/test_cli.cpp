@@ -11,6 +11,7 @@
 
 #include "cli_run.hpp"
 #include "headkit/headkit.hpp"
+#include "headkit/shared/version.hpp"
 
 namespace headkit {
 namespace {
@@ -215,6 +216,13 @@ TEST(Cli, NumbersAreFiniteDecimalsEverywhereElseTheyAreNamed) {
   // And the ordinary spellings still work.
   const CliRun r = run("--json fk 1e1 -2.5 +3 0 .5 -0.25");
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// One version (issue 12): --version is the project's, the same the firmware reports.
+TEST(Cli, VersionIsTheProjectsOne) {
+  const CliRun r = run("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("headkit ") + kVersion + "\n");
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 
 #include "cli_run.hpp"
 #include "device_process.hpp"
+#include "headkit/shared/version.hpp"
 
 namespace {
 
@@ -35,7 +36,7 @@ TEST(CliDevice, StatusPrintsFirmwareProtocolAxesAndFaults) {
   const CliRun r = run("--port " + sim.port() + " status --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["firmware"], "headkit-fw 0.5.0");
+  EXPECT_EQ(j["firmware"], std::string("headkit-fw ") + headkit::kVersion);  // one version everywhere
   EXPECT_EQ(j["protocol"], 2);
   ASSERT_EQ(j["axes"].size(), 3u);
   EXPECT_EQ(j["axes"][0]["name"], "alt");

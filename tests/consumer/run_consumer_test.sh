@@ -18,6 +18,14 @@ cmake --build "$work/cmake-build" >"$work/build.log"
 
 # 2. pkg-config.
 PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --exists headkit
+# One version: pkg-config's is the installed CLI's and the installed header's.
+pc_version=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --modversion headkit)
+grep -q "HEADKIT_VERSION_STRING \"$pc_version\"" "$prefix/include/headkit/shared/version.hpp" ||
+  { echo "pkg-config says $pc_version, the installed version.hpp does not"; exit 1; }
+if [[ -x "$prefix/bin/headkit" ]]; then
+  [[ "$("$prefix/bin/headkit" --version)" == "headkit $pc_version" ]] ||
+    { echo "pkg-config says $pc_version, headkit --version says otherwise"; exit 1; }
+fi
 # shellcheck disable=SC2046
 # shellcheck disable=SC2086
 "$cxx" -std=c++17 $flags "$src/main.cpp" -o "$work/consumer-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --static --cflags --libs headkit)

@@ -88,3 +88,8 @@ def test_an_estop_brings_the_head_to_rest_and_a_move_then_names_it(head):
 def test_a_board_name_that_is_not_utf8_reaches_python_escaped():
     with headkit.Simulator(args=["--board", "bad\udcff"]) as sim, headkit.HeadClient(sim.port) as client:
         assert client.status()["board"] == "bad\\xFF"
+
+
+def test_the_module_and_the_firmware_report_one_version(head):
+    assert headkit.__version__.count(".") == 2
+    assert head.status()["firmware"] == "headkit-fw " + headkit.__version__

@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "headkit/error.hpp"
+#include "headkit/shared/version.hpp"
 
 namespace {
 
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
   CLI::App app{"headkit: kinematics, cameras and stereo for the Rochester two-camera head on a PUMA arm.\n"
                "Angles in degrees, lengths in mm, pixels in the physical (column, row) order.",
                "headkit"};
-  app.set_version_flag("--version", "headkit 0.1.0");
+  app.set_version_flag("--version", std::string("headkit ") + headkit::kVersion);
   app.require_subcommand(1);
   app.fallthrough();
   headkit::cli::Context ctx;

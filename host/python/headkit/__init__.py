@@ -25,6 +25,7 @@ from ._headkit import (  # noqa: F401  (the public API)
     SessionTakenOver,
     StereoRig,
     StereoStatus,
+    __version__,
     SwayMotion,
     Unreachable,
     ValLocation,

@@ -2,11 +2,13 @@
 // the C++ library, except the device session, which like HeadClient speaks degrees.
 #include "numpy_views.hpp"
 #include "headkit/device/head_client.hpp"
+#include "headkit/shared/version.hpp"
 #include "headkit/device/session.hpp"
 
 namespace py = pybind11;
 
 PYBIND11_MODULE(_headkit, m) {
+  m.attr("__version__") = headkit::kVersion;
   m.doc() = "headkit: PUMA and head frames, VAL locations, fixation, projection, stereo and the head's device session";
   // Base first: pybind11 tries the latest registration first, so the specific ones win.
   auto error = py::register_exception<headkit::Error>(m, "Error", PyExc_RuntimeError);
