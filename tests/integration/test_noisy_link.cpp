@@ -11,6 +11,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -146,10 +147,15 @@ void one_trial(const std::string& port, double sign, Tally& t) {
     const double start_us = static_cast<double>(head->session().host_time_us());
     const auto start = std::chrono::steady_clock::now();
     const double v = -20 * sign;
-    for (int k = 0; k <= 50; ++k) {
-      const double at = start_us + k * 10000.0;
+    // The resting target at the end goes three times: setpoints are latest-wins and never
+    // resent, so a program ending a stream over a noisy line says "here, at rest" more than
+    // once (if only the last one is lost, the last moving one is followed on for the pursuit
+    // timeout: 2 deg at this speed).
+    for (int k = 0; k <= 52; ++k) {
+      const int sample = std::min(k, 50);
+      const double at = start_us + sample * 10000.0;
       std::this_thread::sleep_until(start + k * 10ms);
-      head->track({0, 10 * sign + v * (at - start_us) * 1e-6, 0}, {0, k < 50 ? v : 0, 0}, at);
+      head->track({0, 10 * sign + v * (at - start_us) * 1e-6, 0}, {0, sample < 50 ? v : 0, 0}, k < 50 ? at : start_us + k * 10000.0);
     }
     std::this_thread::sleep_for(150ms);
     const HeadStatus st = head->status();
