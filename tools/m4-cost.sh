@@ -2,7 +2,7 @@
 # Cost of the shared fixed-point code on a Cortex-M4: code size per function and in all,
 # and instructions per call under qemu-system-arm -icount shift=0 (one instruction = one
 # virtual ns; repeatable to the instruction), beside single-precision float on the FPU.
-# On a real Cortex-M4 cycles run about 1.2-1.5x instructions (NOTES.md).
+# On a real Cortex-M4 cycles run about 1.2-1.5x instructions (docs/fixed-point.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh

@@ -7,7 +7,7 @@
 # and runs that.
 # Plain, QEMU runs the image in real time. --icount adds -icount shift=0: virtual time then
 # counts instructions (1 ns each), so the firmware's loop timing in its stats reads as
-# Cortex-M4 instructions (NOTES.md); but QEMU is slower that way (the image's clock runs
+# Cortex-M4 instructions (docs/fixed-point.md); but QEMU is slower that way (the image's clock runs
 # at ~0.7x real time here), so use it to measure, not to drive the head.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -1,5 +1,5 @@
 /* mps2-an386 (Cortex-M4F) under qemu-system-arm: 4 MiB code RAM at 0, 4 MiB data RAM at
-   0x20000000 (NOTES.md). -kernel loads this ELF's segments where they say. */
+   0x20000000 (the AN386 memory map QEMU models). -kernel loads this ELF's segments where they say. */
 MEMORY
 {
   CODE (rx)  : ORIGIN = 0x00000000, LENGTH = 4M

@@ -1,7 +1,7 @@
 // The drive of each axis: a coreless DC micromotor with a planetary gearhead and a motor
 // encoder, of the class used in active camera heads. The numbers are the FAULHABER
 // 2342 S 024 CR data sheet (24 V winding) with a 26/1 gearhead and an IE2-512 encoder;
-// NOTES.md and boards/sim/README.md say where each comes from and which are assumptions
+// boards/sim/README.md says where each comes from and which are assumptions
 // (the loads, the current limits, the lost motion). The firmware's nominal model and the
 // simulator's plant both start from these.
 #pragma once
