@@ -8,6 +8,7 @@ add_library(headkit_host
   src/device/gaze_hold.cpp
   src/device/head_client.cpp
   src/device/device_text.cpp
+  src/device/frame_dump.cpp
   src/device/transport_serialport.cpp
   src/device/transport_termios.cpp
   src/fixed_point.cpp

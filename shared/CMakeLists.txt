@@ -1,7 +1,7 @@
 # shared/: freestanding C++17 used by the firmware and the host alike: fixed-point types,
 # binary angles, integer sin/cos/atan2/asin/sqrt/reciprocal, the head's geometry, encoder
 # conversions. No heap, exceptions, RTTI, libm, Eigen or OS.
-headkit_freestanding_library(headkit_shared src/head_fixed.cpp src/freestanding_check.cpp)
+headkit_freestanding_library(headkit_shared src/head_fixed.cpp src/time_optimal.cpp src/freestanding_check.cpp)
 add_library(headkit::shared ALIAS headkit_shared)
 
 # The one version, as a header: headkit/shared/version.hpp.

@@ -18,8 +18,8 @@ using namespace headkit;
 class QemuHead final : public firmware::Board {
  public:
   QemuHead()
-      : plants_{plant::GearmotorPlant(firmware::altitude_drive()), plant::GearmotorPlant(firmware::azimuth_drive()),
-                plant::GearmotorPlant(firmware::azimuth_drive())} {}
+      : plants_{plant::GearmotorPlant(drive::altitude_drive()), plant::GearmotorPlant(drive::azimuth_drive()),
+                plant::GearmotorPlant(drive::azimuth_drive())} {}
 
   void advance_plants(float dt_s) {
     for (int i = 0; i < 3; ++i) plants_[i].step(dt_s, bridge_[i], duty_[i]);

@@ -1,6 +1,7 @@
 #include "headkit/firmware/head_controller.hpp"
 
 #include "headkit/firmware/pursuit_governor.hpp"
+#include "headkit/shared/time_optimal.hpp"
 #include "headkit/shared/encoder.hpp"
 #include "headkit/shared/version.hpp"
 
@@ -11,8 +12,8 @@ namespace {
 
 using namespace protocol;
 
-constexpr float kRadPerStep = 2.0f * kPi / 4294967296.0f;
-constexpr float kStepsPerRad = 4294967296.0f / (2.0f * kPi);
+constexpr float kRadPerStep = 2.0f * kPi_f / 4294967296.0f;
+constexpr float kStepsPerRad = 4294967296.0f / (2.0f * kPi_f);
 
 float abs_f(float v) { return v < 0 ? -v : v; }
 float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
@@ -28,7 +29,7 @@ float rad_of_steps(int32_t steps) { return static_cast<float>(steps) * kRadPerSt
 // Steps per ms -> rad/s; steps per ms^2 -> rad/s^2.
 float rad_s_of(int32_t steps_per_ms) { return static_cast<float>(steps_per_ms) * kRadPerStep * 1e3f; }
 float rad_s2_of(int32_t steps_per_ms2) { return static_cast<float>(steps_per_ms2) * kRadPerStep * 1e6f; }
-float of_q16(int32_t q) { return static_cast<float>(q) / 65536.0f; }
+float of_q16(int32_t q) { return static_cast<float>(q) / static_cast<float>(kQ16One); }
 
 template <class T>
 T saturate(float v, float lo, float hi) {
@@ -284,7 +285,7 @@ bool HeadController::start_saccade(Axis& a, float target_rad) {
 bool HeadController::start_catch_up(Axis& a, float target_now_rad, float velocity_rad_s) {
   // A saccade to where the target will be when it lands (clamped to the limits), then
   // tracking again.
-  const float lead = time_optimal_duration(abs_f(target_now_rad - a.ref.position_rad), a.config.motion);
+  const float lead = drive::time_optimal_duration_s(abs_f(target_now_rad - a.ref.position_rad), a.config.motion);
   const float aim = clamp(target_now_rad + velocity_rad_s * lead, a.config.soft.min_rad, a.config.soft.max_rad);
   if (!start_saccade(a, aim)) return false;
   a.pursuit_pending = true;
@@ -450,9 +451,10 @@ void HeadController::send_telemetry() {
   for (int i = 0; i < kAxisCount; ++i) {
     const Axis& a = axes_[i];
     t.position[i] = fx::angle_of_counts(a.config.encoder, a.counts).signed_steps();
-    const float error_turns = (a.ref.position_rad - a.observer.position()) / (2.0f * kPi);
-    t.following_error[i] = saturate<int16_t>(error_turns * 1048576.0f, -32768.0f, 32767.0f);
-    t.velocity[i] = saturate<int16_t>(a.observer.velocity() / (2.0f * kPi) * 4096.0f, -32768.0f, 32767.0f);
+    const float error_steps = (a.ref.position_rad - a.observer.position()) * kStepsPerRad;
+    t.following_error[i] = saturate<int16_t>(error_steps / Telemetry::kFollowingErrorStepsPerUnit, -32768.0f, 32767.0f);
+    const float velocity_steps_s = a.observer.velocity() * kStepsPerRad;
+    t.velocity[i] = saturate<int16_t>(velocity_steps_s / Telemetry::kVelocityStepsPerSecondPerUnit, -32768.0f, 32767.0f);
     t.effort[i] = saturate<int8_t>(100.0f * a.output.torque_Nm / a.config.model.max_torque_Nm(), -100.0f, 100.0f);
     t.state[i] = static_cast<uint8_t>(a.state);
   }
@@ -482,7 +484,6 @@ void HeadController::identify(Identify& id) {
     id.counts_per_rev[i] = static_cast<int32_t>(c.encoder.counts_per_turn_num() / c.encoder.gear_den);
   }
   id.loop_rate_hz = config_.loop_rate_hz;
-  id.receive_window = 8;
 }
 
 void HeadController::stats(Stats& s) {
@@ -498,6 +499,27 @@ void HeadController::stats(Stats& s) {
   tick_ns_max_ = 0;
 }
 
+void HeadController::axis_model(uint8_t axis, AxisModelReport& r) {
+  const AxisConfig& c = axes_[axis].config;
+  r.inertia_kgm2 = c.model.inertia_kgm2;
+  r.torque_per_amp_Nm = c.model.torque_per_amp_Nm;
+  r.volts_per_rad_s = c.model.volts_per_rad_s;
+  r.resistance_ohm = c.model.resistance_ohm;
+  r.supply_V = c.model.supply_V;
+  r.current_limit_A = c.model.current_limit_A;
+  r.coulomb_friction_Nm = c.model.coulomb_friction_Nm;
+  r.viscous_friction_Nms = c.model.viscous_friction_Nms;
+  r.position_kp_per_s = c.gains.position_kp_per_s;
+  r.velocity_kp_Nms = c.gains.velocity_kp_Nms;
+  r.velocity_ki_Nm_per_rad = c.gains.velocity_ki_Nm_per_rad;
+  r.acceleration_ff = c.gains.acceleration_ff;
+  r.integrator_limit_Nm = c.gains.integrator_limit_Nm;
+  r.max_velocity_rad_s = config_.axes[axis].motion.max_velocity;
+  r.max_acceleration_rad_s2 = config_.axes[axis].motion.max_acceleration;
+  r.soft_min_rad = c.soft.min_rad;
+  r.soft_max_rad = c.soft.max_rad;
+}
+
 void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
   // The whole setpoint or nothing: a target beyond a soft limit is refused for every axis.
   float target[kAxisCount];
@@ -511,7 +533,7 @@ void HeadController::setpoint(const AxisTargets& t, uint32_t rx_time_us) {
   const bool pursuit = (t.flags & AxisTargets::kHasVelocity) != 0;
   // An apply-at time is 24 bits of MCU time, as frame stamps are: nearest to now.
   const uint32_t t0 = (t.flags & AxisTargets::kHasApplyTime)
-                          ? rx_time_us + static_cast<uint32_t>(static_cast<int32_t>((t.apply_at_us - rx_time_us) << 8) >> 8)
+                          ? rx_time_us + static_cast<uint32_t>(time_offset_us(t.apply_at_us, rx_time_us))
                           : rx_time_us;
   // A pursuit target says where the target is at t0. One that arrives more than the
   // pursuit timeout from its instant (a link backed up by hundreds of ms) would be

@@ -85,10 +85,4 @@ TrajectoryPoint TrapezoidalTrajectory::at(float t) const {
   return {target_, 0, 0};
 }
 
-float time_optimal_duration(float distance, const MotionLimits& limits) {
-  const float d = fabsf(distance), a = limits.max_acceleration, v = limits.max_velocity;
-  // A triangle while the peak stays under the limit, else a trapezoid.
-  return d < v * v / a ? 2 * sqrtf(d / a) : d / v + v / a;
-}
-
 }  // namespace headkit::firmware

@@ -6,6 +6,7 @@ namespace {
 struct NullHandler {
   void identify(headkit::protocol::Identify&) {}
   void stats(headkit::protocol::Stats&) {}
+  void axis_model(uint8_t, headkit::protocol::AxisModelReport&) {}
   template <class T>
   void setpoint(const T&, uint32_t) {}
   template <class M>

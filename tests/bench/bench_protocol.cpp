@@ -65,6 +65,7 @@ BENCHMARK(BM_DecodeTelemetryFrame);
 struct NullHandler {
   void identify(Identify&) {}
   void stats(Stats&) {}
+  void axis_model(uint8_t, AxisModelReport&) {}
   template <class T> void setpoint(const T&, uint32_t) {}
   template <class M> NakReason command(const M&) { return NakReason{}; }
 };

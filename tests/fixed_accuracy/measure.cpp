@@ -6,12 +6,13 @@
 #include "headkit/headkit.hpp"
 #include "headkit/shared/fixed_math.hpp"
 #include "headkit/shared/head_fixed.hpp"
+#include "headkit/shared/pi.hpp"
 
 namespace headkit::accuracy {
 namespace {
 
 using long_double = long double;
-constexpr long_double kPiL = 3.141592653589793238462643383279502884L;
+constexpr long_double kPiL = kPi_l;
 
 long_double angle_rad(fx::Angle a) { return static_cast<long_double>(a.signed_steps()) * (2 * kPiL / 4294967296.0L); }
 

@@ -15,8 +15,9 @@ namespace {
 using namespace headkit::protocol;
 
 struct Handler {
-  void identify(Identify& id) { id.receive_window = 8; }
+  void identify(Identify&) {}
   void stats(Stats&) {}
+  void axis_model(uint8_t, AxisModelReport&) {}
   template <class T>
   void setpoint(const T& t, uint32_t) {
     if (!t.valid()) std::abort();  // only valid setpoints reach the handler

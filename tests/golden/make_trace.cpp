@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     id.counts_per_rev[a] = 135168;
   }
   id.loop_rate_hz = 10000;
-  id.receive_window = 8;
+  id.receive_window = kReceiveWindow;
   device.add(id, 0, 5000);
   Ack ack;
   ack.sequence = 1000;
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   ack.message_id = SetGains::kId;
   device.add(ack, 2, 5600);
   Enable e;
-  e.axis_mask = 7;
+  e.axis_mask = kAllAxesMask;
   host.add(e, 1002, 1200);
   ack.sequence = 1002;
   ack.message_id = Enable::kId;

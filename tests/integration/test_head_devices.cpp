@@ -129,7 +129,7 @@ TEST_P(HeadDevice, AHostOfAnotherSchemaCannotEnableTheMotors) {
   EXPECT_FALSE(head->session().schema_matches());
   EXPECT_THROW(head->enable(), CommandRefused);  // the host refuses first
   protocol::Enable e;
-  e.axis_mask = 7;
+  e.axis_mask = protocol::kAllAxesMask;
   try {
     head->session().command(e);  // and the firmware refuses too
     FAIL() << "the firmware enabled the motors for another schema";
@@ -224,7 +224,7 @@ TEST(HeadSim, PursuitOfA30DegPerSecondSinusoidOverThePty) {
   auto head = HeadClient::open(sim.port(), 1000);
   head->enable();
   const double t0 = static_cast<double>(head->session().host_time_us()) + 5000.0;
-  const double w = 2 * 3.14159265358979 * 0.5, amplitude = 30.0 / w;
+  const double w = 2 * kPi * 0.5, amplitude = 30.0 / w;
   head->start_recording();
   auto next = std::chrono::steady_clock::now();
   while (static_cast<double>(head->session().host_time_us()) < t0 + 2.5e6) {

@@ -46,8 +46,9 @@ class Queue {
 using HostEnd = ChannelTransport<Queue>;
 
 struct QuietHead {
-  void identify(Identify& id) { id.receive_window = 8; }
+  void identify(Identify&) {}
   void stats(Stats&) {}
+  void axis_model(uint8_t, AxisModelReport&) {}
   template <class T>
   void setpoint(const T&, uint32_t) {}
   template <class M>
@@ -133,7 +134,7 @@ class PingAcker {
             Identify id;
             id.protocol_version = kProtocolVersion;
             id.schema_hash = kSchemaHash;
-            id.receive_window = 8;
+            id.receive_window = kReceiveWindow;
             send(id, reply_seq++);
           }
           Ack a;

@@ -68,8 +68,9 @@ using HostEnd = ChannelTransport<Channel>;
 struct Recorder {
   std::mutex mutex;
   std::vector<int32_t> ran;  // velocity_kp of each SetGains run, in order
-  void identify(Identify& id) { id.receive_window = 8; }
+  void identify(Identify&) {}
   void stats(Stats&) {}
+  void axis_model(uint8_t, AxisModelReport&) {}
   template <class T>
   void setpoint(const T&, uint32_t) {}
   NakReason command(const SetGains& g) {

@@ -27,10 +27,11 @@ struct FakeFirmware {
     id.board.set("pty-fake");
     id.firmware_build.set("test");
     id.axis_count = 3;
-    id.receive_window = 8;
+    id.receive_window = kReceiveWindow;
     id.loop_rate_hz = 10000;
   }
   void stats(Stats&) {}
+  void axis_model(uint8_t, AxisModelReport&) {}
   template <class T>
   void setpoint(const T&, uint32_t) {}
   NakReason command(const SetGains&) {
@@ -135,7 +136,7 @@ TEST(SessionPty, HandshakeCommandsAndRefusals) {
   EXPECT_STREQ(session->identity().board.chars, "pty-fake");
   EXPECT_EQ(session->identity().schema_hash, kSchemaHash);
   EXPECT_TRUE(session->schema_matches());
-  session->enable(0x7);
+  session->enable(protocol::kAllAxesMask);
   EXPECT_EQ(device.firmware.enables, 1);
   std::vector<double> rtt_us;
   for (int i = 0; i < 200; ++i) {

@@ -19,7 +19,7 @@ namespace headkit::servo_test {
 
 using namespace protocol;
 
-inline double deg_of_rad(double rad) { return rad * 180.0 / 3.14159265358979323846; }
+inline double deg_of_rad(double rad) { return rad * 180.0 / kPi; }
 
 class SimDriver {
  public:
@@ -79,7 +79,7 @@ class SimDriver {
   }
   bool enable_all() {
     Enable e;
-    e.axis_mask = 7;
+    e.axis_mask = kAllAxesMask;
     return command(e);
   }
   // A set_limits message in degrees (deg/s, deg/s^2).
@@ -105,7 +105,7 @@ class SimDriver {
   void pursue(int axis, double position_deg, double velocity_dps, int32_t stamp_offset_us = 0) {
     AxisTargets t;
     t.flags = AxisTargets::kHasVelocity | AxisTargets::kHasApplyTime;
-    t.apply_at_us = (head.now_us() + static_cast<uint32_t>(stamp_offset_us)) & 0xFFFFFFu;
+    t.apply_at_us = (head.now_us() + static_cast<uint32_t>(stamp_offset_us)) & protocol::kTimeMask;
     t.angle[axis] = steps_of_deg(position_deg);
     t.velocity[axis] = protocol::steps_per_ms_of_dps(velocity_dps);
     setpoint(t);

@@ -109,9 +109,9 @@ class Scenario {
   }
 
   void weaken(int axis) {
-    auto drive = axis == 0 ? firmware::altitude_drive() : firmware::azimuth_drive();
-    drive.current_limit_A *= static_cast<float>(uniform(0.05, 0.5));
-    d_.head.plant(axis) = plant::GearmotorPlant(drive);
+    auto gearmotor = axis == 0 ? drive::altitude_drive() : drive::azimuth_drive();
+    gearmotor.current_limit_A *= static_cast<float>(uniform(0.05, 0.5));
+    d_.head.plant(axis) = plant::GearmotorPlant(gearmotor);
     faulty_[axis] = true;
   }
 
@@ -166,12 +166,12 @@ class Scenario {
     }
     if (chance(0.002)) {
       Enable e;
-      e.axis_mask = static_cast<uint8_t>(std::uniform_int_distribution<int>(1, 7)(rng_));
+      e.axis_mask = static_cast<uint8_t>(std::uniform_int_distribution<int>(1, kAllAxesMask)(rng_));
       log("enable %d: %s", e.axis_mask, d_.command(e) ? "ack" : "nak");
     }
     if (chance(0.001)) {
       Disable e;
-      e.axis_mask = static_cast<uint8_t>(std::uniform_int_distribution<int>(1, 7)(rng_));
+      e.axis_mask = static_cast<uint8_t>(std::uniform_int_distribution<int>(1, kAllAxesMask)(rng_));
       log("disable %d: %s", e.axis_mask, d_.command(e) ? "ack" : "nak");
     }
     if (chance(0.0007)) log("estop: %s", d_.command(EStop{}) ? "ack" : "nak");
@@ -247,7 +247,7 @@ class Scenario {
     log("final stop: %s", outcome_.final_stop.c_str());
     if (kind == 1) {
       Disable off;
-      off.axis_mask = 7;
+      off.axis_mask = kAllAxesMask;
       d_.command(off);
     }
     // The link cut: nothing more is sent. Every stop must end at rest within a second:

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <random>
 
+#include "headkit/shared/time_optimal.hpp"
 #include "headkit/plant/gearmotor_plant.hpp"
 #include "sim_driver.hpp"
 
 namespace headkit::servo_test {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct SaccadeResult {
   double settle_ms, overshoot_deg, bound_ms;
@@ -40,8 +40,8 @@ SaccadeResult measure_saccade(int axis, double from_deg, double amplitude_deg) {
   }
   d.drain();
   EXPECT_TRUE(d.faults.empty());
-  const auto drive = axis == 0 ? firmware::altitude_drive() : firmware::azimuth_drive();
-  const double bound_ms = 1e3 * plant::time_optimal_bound_s(drive, static_cast<float>(std::fabs(amplitude_deg) * kPi / 180));
+  const auto gearmotor = axis == 0 ? drive::altitude_drive() : drive::azimuth_drive();
+  const double bound_ms = 1e3 * drive::time_optimal_bound_s(drive::model_of(gearmotor), static_cast<float>(std::fabs(amplitude_deg) * kPi / 180));
   return {last_outside_ms, overshoot, bound_ms};
 }
 

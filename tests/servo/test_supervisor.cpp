@@ -107,7 +107,7 @@ TEST(Supervisor, AStallFaultsWhenTheAxisCannotFollow) {
   // The plant's bridge gives a tenth of the current the firmware's model expects: the
   // axis crawls, the following error grows past 3 deg and stays there.
   SimDriver d;
-  auto weak = firmware::azimuth_drive();
+  auto weak = drive::azimuth_drive();
   weak.current_limit_A = 0.1f;
   d.head.plant(1) = plant::GearmotorPlant(weak);
   d.handshake();
@@ -244,7 +244,7 @@ TEST(Supervisor, AnEnableOfAnAxisStillMovingIsRefusedUntilItRests) {
   d.run_ms(0.5);
   ASSERT_GT(std::fabs(d.head.core().velocity_rad_s(1)), 0.5f);
   Enable e;
-  e.axis_mask = 7;
+  e.axis_mask = kAllAxesMask;
   EXPECT_FALSE(d.command(e));
   EXPECT_EQ(d.last_nak.reason, static_cast<uint8_t>(NakReason::not_at_rest));
   d.run_ms(300);  // the shorted winding brings it to rest

@@ -5,6 +5,7 @@
 #include "headkit/shared/encoder.hpp"
 #include "headkit/shared/fixed_math.hpp"
 #include "headkit/shared/head_fixed.hpp"
+#include "headkit/shared/pi.hpp"
 #include "test_support.hpp"
 
 namespace headkit::fx {
@@ -12,9 +13,9 @@ namespace {
 
 TEST(FixedTables, EveryEntryIsCorrectlyRounded) {
   for (int i = 0; i <= 256; ++i) {
-    const long double s = std::sin(static_cast<long double>(i) * 3.141592653589793238462643383279502884L / 512) * 2147483648.0L;
+    const long double s = std::sin(static_cast<long double>(i) * kPi_l / 512) * 2147483648.0L;
     EXPECT_LE(std::fabs(detail::kSinQ31[i] - s), 0.5L) << i;
-    const long double a = std::atan(i / 256.0L) / (2 * 3.141592653589793238462643383279502884L) * 4294967296.0L;
+    const long double a = std::atan(i / 256.0L) / (2 * kPi_l) * 4294967296.0L;
     EXPECT_LE(std::fabs(detail::kAtanBam[i] - a), 0.5L) << i;
   }
 }

@@ -14,9 +14,10 @@ struct Handler {
   int32_t last_angle = 0;
   void identify(Identify& id) {
     id.board.set("test-board");
-    id.receive_window = 8;
+    id.receive_window = kReceiveWindow;
   }
   void stats(Stats& s) { s.cpu_load_permille = 123; }
+  void axis_model(uint8_t axis, AxisModelReport& r) { r.inertia_kgm2 = 0.5f + axis; }
   void setpoint(const AxisTargets& t, uint32_t) {
     ++setpoints;
     last_angle = t.angle[0];
@@ -102,7 +103,7 @@ TEST(FirmwareEndpoint, HandshakeIdentifiesTheBoardAndTheSchema) {
   EXPECT_TRUE(identified && acked);
   EXPECT_TRUE(f.fw.host_schema_matches());
   Enable e;
-  e.axis_mask = 7;
+  e.axis_mask = kAllAxesMask;
   f.command(e);
   EXPECT_EQ(f.handler.enables, 1);
 }
@@ -124,7 +125,7 @@ TEST(FirmwareEndpoint, AHostOfAnotherSchemaCannotEnableTheMotors) {
     if (id != SchemaReport::kId) continue;
     SchemaReport r;
     ASSERT_EQ(decode_payload(p.data(), p.size(), r), DecodeError::none);
-    EXPECT_EQ(r.count, 21);
+    EXPECT_EQ(r.count, 23);
     EXPECT_EQ(r.ids[0], IdentifyRequest::kId);
     EXPECT_EQ(r.hashes[0], message_hash<IdentifyRequest>());
     reported = true;

@@ -88,8 +88,9 @@ struct RecordingHandler {
   std::vector<Executed> executed;
   uint32_t setpoints_applied = 0;
   uint16_t current_sequence = 0;
-  void identify(Identify& id) { id.receive_window = 8; }
+  void identify(Identify&) {}
   void stats(Stats&) {}
+  void axis_model(uint8_t, AxisModelReport&) {}
   void setpoint(const AxisTargets&, uint32_t) { ++setpoints_applied; }
   void setpoint(const FixationTarget&, uint32_t) { ++setpoints_applied; }
   template <class M>

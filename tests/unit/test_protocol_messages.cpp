@@ -128,7 +128,7 @@ TEST(ProtocolMessages, IdsDispatchAndUnknownIdsAreReported) {
       EXPECT_LE(size, kMaxPayloadSize);
     }
   }
-  EXPECT_EQ(seen.size(), 21u);
+  EXPECT_EQ(seen.size(), 23u);
   EXPECT_TRUE(seen.count(AxisTargets::kId));
   EXPECT_FALSE(seen.count(0x00));
 }

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "headkit/firmware/trajectory.hpp"
+#include "headkit/shared/time_optimal.hpp"
 
 namespace headkit::firmware {
 namespace {
@@ -18,7 +19,7 @@ TEST(Trajectory, RestToRestIsTimeOptimalAndWithinLimits) {
     const float p0 = pos(rng), p1 = pos(rng);
     TrapezoidalTrajectory t;
     ASSERT_TRUE(t.plan(p0, 0, p1, l));
-    const float expected = time_optimal_duration(p1 - p0, l);
+    const float expected = drive::time_optimal_duration_s(p1 - p0, l);
     ASSERT_NEAR(t.duration(), expected, 1e-4f * (1 + expected)) << i;
     const int steps = 400;
     for (int k = 0; k <= steps; ++k) {
@@ -67,10 +68,10 @@ TEST(Trajectory, AnyInitialVelocityEndsAtRestOnTheTarget) {
 
 TEST(Trajectory, TenAndTwentyDegreeSaccadesAtHeadLimits) {
   // 600 deg/s and 40000 deg/s^2: the human main sequence's 10 deg in ~45 ms is within reach.
-  const float deg = 3.14159265f / 180;
+  const float deg = kPi_f / 180;
   const MotionLimits l{600 * deg, 40000 * deg};
-  EXPECT_NEAR(time_optimal_duration(10 * deg, l) * 1000, 31.6f, 0.1f);
-  EXPECT_NEAR(time_optimal_duration(20 * deg, l) * 1000, 48.3f, 0.1f);
+  EXPECT_NEAR(drive::time_optimal_duration_s(10 * deg, l) * 1000, 31.6f, 0.1f);
+  EXPECT_NEAR(drive::time_optimal_duration_s(20 * deg, l) * 1000, 48.3f, 0.1f);
 }
 
 TEST(Trajectory, BadInputPlansNothing) {

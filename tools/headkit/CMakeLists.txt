@@ -18,10 +18,11 @@ target_link_libraries(headkit_vision_session PUBLIC headkit::host)
 headkit_strict(headkit_vision_session)
 
 # Measuring the servo over the protocol (bench servo, tune): the CLI and its tests share
-# it. The figures compare with the plant model's bound and the firmware's own tuning rule.
+# it. The figures compare with the time-optimal bound and the tuning rule of the drive
+# model the head reports (shared/drive_model.hpp through host/drive_model.hpp).
 add_library(headkit_servo_tools STATIC servo_bench.cpp axis_tuning.cpp svg_plot.cpp)
 target_include_directories(headkit_servo_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(headkit_servo_tools PUBLIC headkit::host headkit_plant headkit_firmware)
+target_link_libraries(headkit_servo_tools PUBLIC headkit::host)
 headkit_strict(headkit_servo_tools)
 
 add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp

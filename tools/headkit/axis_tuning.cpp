@@ -7,14 +7,11 @@
 #include <thread>
 
 #include "headkit/error.hpp"
-#include "headkit/firmware/gearmotor.hpp"
-#include "headkit/firmware/head_config.hpp"
 #include "headkit/protocol/units.hpp"
 
 namespace headkit::cli {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadPerDeg = kPi / 180;
 
 double position_deg(const device::TelemetrySample& s, int axis) { return device::deg_of_steps(s.telemetry.position[axis]); }
@@ -82,7 +79,7 @@ void add_rows(const std::vector<device::TelemetrySample>& samples, int axis, dou
   }
 }
 
-IdentifiedAxis identify(const TuneReport& r, const firmware::AxisModel& model) {
+IdentifiedAxis identify(const TuneReport& r, const drive::AxisModel& model) {
   std::vector<Eigen::Vector3d> rows;
   std::vector<double> torques;
   add_rows(r.step_samples, r.axis, model.max_torque_Nm(), rows, torques);
@@ -103,10 +100,6 @@ IdentifiedAxis identify(const TuneReport& r, const firmware::AxisModel& model) {
 }
 
 }  // namespace
-
-firmware::AxisModel nominal_model(int axis) {
-  return firmware::model_of(axis == 0 ? firmware::altitude_drive() : firmware::azimuth_drive());
-}
 
 TuneReport tune_axis(device::HeadClient& head, int axis, const TuneOptions& options) {
   if (axis < 0 || axis >= device::kHeadAxes) throw InvalidArgument("tune: no axis " + std::to_string(axis));
@@ -141,9 +134,9 @@ TuneReport tune_axis(device::HeadClient& head, int axis, const TuneOptions& opti
   r.sine_run = pursue_sine(head, axis, options.sine_peak_dps, options.sine_hz, options.sine_seconds);
   r.sine = r.sine_run.figure();
 
-  const firmware::AxisModel model = nominal_model(axis);
-  r.identified = identify(r, model);
-  firmware::AxisModel fitted = model;
+  const device::AxisDrive running = head.axis_drive(axis);
+  r.identified = identify(r, running.model);
+  drive::AxisModel fitted = running.model;
   fitted.inertia_kgm2 = static_cast<float>(r.identified.inertia_kgm2);
   fitted.viscous_friction_Nms = static_cast<float>(std::max(0.0, r.identified.viscous_Nms));
   fitted.coulomb_friction_Nm = static_cast<float>(std::max(0.0, r.identified.coulomb_Nm));
@@ -151,8 +144,8 @@ TuneReport tune_axis(device::HeadClient& head, int axis, const TuneOptions& opti
     throw Error("tune: the identified inertia is not positive (" + std::to_string(r.identified.inertia_kgm2) +
                 " kg m^2): the telemetry does not fit a rigid axis; check the drive and encoder");
   }
-  r.nominal_gains = firmware::default_head_config("nominal").axes[axis].gains;
-  r.suggested_gains = firmware::tune_for(fitted, static_cast<float>(options.bandwidth_rad_s));
+  r.nominal_gains = running.gains;
+  r.suggested_gains = drive::tune_for(fitted, static_cast<float>(options.bandwidth_rad_s));
   return r;
 }
 

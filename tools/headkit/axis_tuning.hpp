@@ -1,6 +1,6 @@
 // `headkit tune`: a step and a sine on one axis, the figures a loop tuner reads (rise,
 // settle, overshoot, steady-state and tracking error), the axis's mechanics identified
-// from the same telemetry, and the gains the firmware's own rule (firmware::tune_for)
+// from the same telemetry, and the gains the project's tuning rule (drive::tune_for)
 // gives for the identified mechanics. Measured from telemetry, so it works the same on
 // the simulator, the QEMU image and a real head.
 #pragma once
@@ -8,7 +8,7 @@
 #include <string>
 
 #include "headkit/device/head_client.hpp"
-#include "headkit/firmware/axis_model.hpp"
+#include "headkit/drive_model.hpp"
 #include "servo_bench.hpp"
 #include "svg_plot.hpp"
 
@@ -29,7 +29,7 @@ struct StepFigures {
 // loop asked for (effort x the drive's rated torque) while the axis moved.
 struct IdentifiedAxis {
   double inertia_kgm2, viscous_Nms, coulomb_Nm;
-  double model_inertia_kgm2;  // the nominal drive's, for comparison
+  double model_inertia_kgm2;  // the drive model the head reports, for comparison
   double fit_rms_percent;     // residual, in percent of the rated torque
   int samples;
 };
@@ -40,17 +40,13 @@ struct TuneReport {
   StepFigures step;
   PursuitFigure sine;
   IdentifiedAxis identified;
-  firmware::AxisGains nominal_gains, suggested_gains;
+  drive::AxisGains nominal_gains, suggested_gains;  // the head's running gains; the rule's for the fit
   double bandwidth_rad_s;
   // What the plot shows: the step's telemetry from the move's start, and the sine run.
   std::vector<device::TelemetrySample> step_samples;
   double step_start_host_us;
   SineRun sine_run;
 };
-
-// The nominal drive model of an axis (0 alt, 1 and 2 az): the FAULHABER data the firmware
-// is built with.
-firmware::AxisModel nominal_model(int axis);
 
 TuneReport tune_axis(device::HeadClient& head, int axis, const TuneOptions& options = {});
 SvgPlot tune_plot(const TuneReport& report);

@@ -17,7 +17,7 @@ int axis_of(const std::string& name) {
   throw InvalidArgument("--axis must be alt, az-left or az-right, not '" + name + "'");
 }
 
-Json gains_json(const firmware::AxisGains& g) {
+Json gains_json(const drive::AxisGains& g) {
   return {{"position_kp_per_s", g.position_kp_per_s},
           {"velocity_kp_Nms", g.velocity_kp_Nms},
           {"velocity_ki_Nm_per_rad", g.velocity_ki_Nm_per_rad},
@@ -25,7 +25,7 @@ Json gains_json(const firmware::AxisGains& g) {
           {"integrator_limit_Nm", g.integrator_limit_Nm}};
 }
 
-protocol::SetGains set_gains_of(int axis, const firmware::AxisGains& g) {
+protocol::SetGains set_gains_of(int axis, const drive::AxisGains& g) {
   protocol::SetGains m;
   m.axis = static_cast<uint8_t>(axis);
   m.position_kp = protocol::q16_of(g.position_kp_per_s);
@@ -104,7 +104,7 @@ void add_tune_command(CLI::App& app, Context& ctx) {
          << " % of rated torque): inertia " << r.identified.inertia_kgm2 << " kg m^2 (nominal model "
          << r.identified.model_inertia_kgm2 << ", x" << fixed(r.identified.inertia_kgm2 / r.identified.model_inertia_kgm2, 3)
          << "), viscous " << r.identified.viscous_Nms << " N m s, Coulomb " << r.identified.coulomb_Nm << " N m\n"
-         << "gains at " << fixed(r.bandwidth_rad_s, 0) << " rad/s velocity bandwidth (firmware::tune_for):\n"
+         << "gains at " << fixed(r.bandwidth_rad_s, 0) << " rad/s velocity bandwidth (drive::tune_for):\n"
          << "               position_kp /s  velocity_kp N m s  velocity_ki N m/rad\n"
          << "  nominal      " << fixed(r.nominal_gains.position_kp_per_s, 1) << "           "
          << fixed(r.nominal_gains.velocity_kp_Nms, 5) << "            " << fixed(r.nominal_gains.velocity_ki_Nm_per_rad, 4)

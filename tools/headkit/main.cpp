@@ -7,7 +7,7 @@
 
 #include "command.hpp"
 #include "headkit/error.hpp"
-#include "headkit/shared/version.hpp"
+#include "headkit/version.hpp"
 
 namespace {
 

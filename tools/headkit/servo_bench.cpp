@@ -5,13 +5,11 @@
 #include <string>
 #include <thread>
 
-#include "headkit/firmware/gearmotor.hpp"
-#include "headkit/plant/gearmotor_plant.hpp"
+#include "headkit/drive_model.hpp"
 
 namespace headkit::cli {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using device::AxisAngles_deg;
 
 }  // namespace
@@ -24,6 +22,8 @@ void home(device::HeadClient& head) {
 std::vector<SaccadeFigure> bench_saccades(device::HeadClient& head) {
   std::vector<SaccadeFigure> out;
   for (int axis = 0; axis < device::kHeadAxes; ++axis) {
+    // The bound from the drive the head reports it runs, not the one this host was built for.
+    const drive::AxisModel model = head.axis_drive(axis).model;
     for (double amplitude : {10.0, 20.0}) {
       home(head);
       AxisAngles_deg target{0, 0, 0};
@@ -36,8 +36,7 @@ std::vector<SaccadeFigure> bench_saccades(device::HeadClient& head) {
       for (const auto& s : samples) {
         overshoot = std::max(overshoot, device::deg_of_steps(s.telemetry.position[axis]) - amplitude);
       }
-      const auto drive = axis == 0 ? firmware::altitude_drive() : firmware::azimuth_drive();
-      const double bound_ms = 1e3 * plant::time_optimal_bound_s(drive, static_cast<float>(amplitude * kPi / 180));
+      const double bound_ms = 1e3 * drive::time_optimal_bound_s(model, static_cast<float>(amplitude * kPi / 180));
       out.push_back({protocol::kAxisNames[axis], amplitude, r.settle_ms, overshoot, bound_ms});
     }
   }

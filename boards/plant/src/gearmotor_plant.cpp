@@ -1,9 +1,11 @@
 #include "headkit/plant/gearmotor_plant.hpp"
 
+#include "headkit/shared/float_math.hpp"
+
 namespace headkit::plant {
 namespace {
 
-float abs_f(float v) { return v < 0 ? -v : v; }
+using fx::abs_f;
 float sign(float v) { return v > 0 ? 1.0f : (v < 0 ? -1.0f : 0.0f); }
 float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
@@ -16,13 +18,6 @@ float exp_negative(float x) {
   }
   float r = 1.0f + x * (1.0f + x * (0.5f + x * (1.0f / 6.0f + x * (1.0f / 24.0f))));
   while (halvings-- > 0) r *= r;
-  return r;
-}
-
-float sqrt_f(float v) {
-  if (v <= 0) return 0;
-  float r = v > 1.0f ? v : 1.0f;
-  for (int i = 0; i < 40; ++i) r = 0.5f * (r + v / r);
   return r;
 }
 
@@ -39,7 +34,7 @@ float integrate_velocity(float v, float drive, float coulomb, float viscous, flo
 
 }  // namespace
 
-GearmotorPlant::GearmotorPlant(const firmware::GearmotorData& d, float substep_s) : data_(d), substep_s_(substep_s) {
+GearmotorPlant::GearmotorPlant(const drive::GearmotorData& d, float substep_s) : data_(d), substep_s_(substep_s) {
   const float n = static_cast<float>(d.gear_ratio);
   motor_inertia_ = d.rotor_inertia_kgm2 * n * n;
   motor_friction_ = d.friction_Nm * n;
@@ -55,8 +50,8 @@ void GearmotorPlant::set_angle(float joint_rad) {
   motor_velocity_ = load_velocity_ = current_ = 0;
 }
 
-void GearmotorPlant::step(float dt_s, firmware::Bridge mode, float duty) {
-  const float volts = mode == firmware::Bridge::drive ? clamp(duty, -1.0f, 1.0f) * data_.supply_V : 0.0f;
+void GearmotorPlant::step(float dt_s, drive::Bridge mode, float duty) {
+  const float volts = mode == drive::Bridge::drive ? clamp(duty, -1.0f, 1.0f) * data_.supply_V : 0.0f;
   time_debt_ += dt_s;
   while (time_debt_ >= 0.5f * substep_s_) {
     substep(substep_s_, mode, volts);
@@ -64,14 +59,14 @@ void GearmotorPlant::step(float dt_s, firmware::Bridge mode, float duty) {
   }
 }
 
-void GearmotorPlant::substep(float h, firmware::Bridge mode, float volts) {
+void GearmotorPlant::substep(float h, drive::Bridge mode, float volts) {
   // The current over the substep, exactly for a constant back-EMF.
-  if (mode == firmware::Bridge::off) {
+  if (mode == drive::Bridge::off) {
     current_ = 0;
   } else {
     const float steady = (volts - emf_per_rad_s_ * motor_velocity_) / data_.resistance_ohm;
     current_ = steady + (current_ - steady) * current_decay_;
-    if (mode == firmware::Bridge::drive) current_ = clamp(current_, -data_.current_limit_A, data_.current_limit_A);
+    if (mode == drive::Bridge::drive) current_ = clamp(current_, -data_.current_limit_A, data_.current_limit_A);
   }
   const float motor_torque = torque_per_amp_ * current_;
   const float half_gap = 0.5f * data_.backlash_rad;
@@ -111,41 +106,11 @@ void GearmotorPlant::substep(float h, firmware::Bridge mode, float volts) {
 
 int32_t GearmotorPlant::encoder_counts() const {
   if (encoder_frozen_) return frozen_counts_;
-  const float motor_turns = motor_angle_ * static_cast<float>(data_.gear_ratio) / (2.0f * firmware::kPi);
+  const float motor_turns = motor_angle_ * static_cast<float>(data_.gear_ratio) / (2.0f * kPi_f);
   const float counts = motor_turns * static_cast<float>(data_.encoder_counts_per_rev);
   const int32_t c = static_cast<int32_t>(counts);
   const int32_t floor = counts < 0 && static_cast<float>(c) != counts ? c - 1 : c;
   return encoder_reversed_ ? -floor : floor;
-}
-
-float time_optimal_bound_s(const firmware::GearmotorData& d, float distance_rad) {
-  // Forward: the most acceleration from rest; backward from the target: the most braking.
-  // The fastest profile is the lower of the two speed envelopes over the path.
-  const float n = static_cast<float>(d.gear_ratio);
-  const float inertia = d.rotor_inertia_kgm2 * n * n + d.load_inertia_kgm2;
-  const float kt = d.torque_constant_Nm_A * n * d.gear_efficiency, ke = d.torque_constant_Nm_A * n;
-  const float friction = d.friction_Nm * n, viscous = d.viscous_Nms * n * n;
-  const int steps = 4000;
-  const float dx = abs_f(distance_rad) / steps;
-  static float forward[4001];
-  float v = 0;
-  forward[0] = 0;
-  for (int i = 0; i < steps; ++i) {
-    const float current = clamp((d.supply_V - ke * v) / d.resistance_ohm, 0.0f, d.current_limit_A);
-    const float a = (kt * current - friction - viscous * v) / inertia;
-    v = sqrt_f(v * v + 2.0f * a * dx);
-    forward[i + 1] = v;
-  }
-  float backward = 0, t = 0;
-  for (int i = steps; i > 0; --i) {
-    const float a = (kt * d.current_limit_A + friction + viscous * backward) / inertia;
-    const float next = sqrt_f(backward * backward + 2.0f * a * dx);
-    const float v0 = forward[i] < backward ? forward[i] : backward;
-    const float v1 = forward[i - 1] < next ? forward[i - 1] : next;
-    t += 2.0f * dx / (v0 + v1 > 1e-9f ? v0 + v1 : 1e-9f);
-    backward = next;
-  }
-  return t;
 }
 
 }  // namespace headkit::plant

@@ -3,8 +3,8 @@
 namespace headkit::sim {
 
 SimulatedHead::SimulatedHead(const firmware::HeadConfig& config)
-    : plants_{plant::GearmotorPlant(firmware::altitude_drive()), plant::GearmotorPlant(firmware::azimuth_drive()),
-              plant::GearmotorPlant(firmware::azimuth_drive())},
+    : plants_{plant::GearmotorPlant(drive::altitude_drive()), plant::GearmotorPlant(drive::azimuth_drive()),
+              plant::GearmotorPlant(drive::azimuth_drive())},
       period_us_(1e6 / config.loop_rate_hz),
       config_(config) {
   core_ = std::make_unique<firmware::HeadController>(*this, config);

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-namespace headkit {
+#include "headkit/shared/pi.hpp"  // kPi
 
-inline constexpr double kPi = 3.14159265358979323846;
+namespace headkit {
 
 constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
 constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }

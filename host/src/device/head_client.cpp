@@ -283,8 +283,31 @@ void HeadClient::track(const AxisAngles_deg& position, const AxisAngles_deg& vel
     t.velocity[a] = steps_per_ms_of_dps(velocity_dps[a]);
   }
   t.apply_at_us = static_cast<uint32_t>(static_cast<int64_t>(std::llround(session_->mcu_time_at(at_host_us)))) &
-                  0xFFFFFFu;
+                  protocol::kTimeMask;
   session_->send_setpoint(t);
+}
+
+AxisDrive HeadClient::axis_drive(int axis) {
+  const protocol::AxisModelReport r = session_->request_axis_model(axis);
+  AxisDrive d;
+  d.model.inertia_kgm2 = r.inertia_kgm2;
+  d.model.torque_per_amp_Nm = r.torque_per_amp_Nm;
+  d.model.volts_per_rad_s = r.volts_per_rad_s;
+  d.model.resistance_ohm = r.resistance_ohm;
+  d.model.supply_V = r.supply_V;
+  d.model.current_limit_A = r.current_limit_A;
+  d.model.coulomb_friction_Nm = r.coulomb_friction_Nm;
+  d.model.viscous_friction_Nms = r.viscous_friction_Nms;
+  d.gains.position_kp_per_s = r.position_kp_per_s;
+  d.gains.velocity_kp_Nms = r.velocity_kp_Nms;
+  d.gains.velocity_ki_Nm_per_rad = r.velocity_ki_Nm_per_rad;
+  d.gains.acceleration_ff = r.acceleration_ff;
+  d.gains.integrator_limit_Nm = r.integrator_limit_Nm;
+  d.board_saccade.max_velocity = r.max_velocity_rad_s;
+  d.board_saccade.max_acceleration = r.max_acceleration_rad_s2;
+  d.soft_min_rad = r.soft_min_rad;
+  d.soft_max_rad = r.soft_max_rad;
+  return d;
 }
 
 void HeadClient::start_recording() {

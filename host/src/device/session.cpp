@@ -367,6 +367,13 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
     case Stats::kId:
       decode_payload(payload, size, stats_);  // it precedes the ack of its request
       return;
+    case AxisModelReport::kId: {
+      AxisModelReport m;
+      if (decode_payload(payload, size, m) != DecodeError::none) return;
+      axis_models_[m.axis] = m;  // valid(): axis < kAxes
+      axis_model_reported_[m.axis] = true;
+      return;
+    }
     case FaultReport::kId: {
       FaultReport r;
       if (decode_payload(payload, size, r) != DecodeError::none) return;
@@ -405,6 +412,25 @@ Stats Session::request_stats() {
   command(StatsRequest{});
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;
+}
+
+AxisModelReport Session::request_axis_model(int axis) {
+  if (axis < 0 || axis >= kAxes) {
+    throw InvalidArgument("axis_model: axis " + std::to_string(axis) + " is not 0 (alt), 1 (az_left) or 2 (az_right)");
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    axis_model_reported_[axis] = false;
+  }
+  AxisModelRequest r;
+  r.axis = static_cast<uint8_t>(axis);
+  command(r);  // the report precedes the ack
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!axis_model_reported_[axis]) {
+    throw ProtocolError("the head acknowledged axis_model_request for axis " + std::to_string(axis) +
+                        " but sent no valid axis_model_report (every value finite, the positive ones positive)");
+  }
+  return axis_models_[axis];
 }
 
 std::vector<FaultReport> Session::take_fault_reports() {

@@ -14,9 +14,9 @@ using namespace headkit;
 
 class CostBoard final : public firmware::Board {
  public:
-  plant::GearmotorPlant plants[3] = {plant::GearmotorPlant(firmware::altitude_drive()),
-                                     plant::GearmotorPlant(firmware::azimuth_drive()),
-                                     plant::GearmotorPlant(firmware::azimuth_drive())};
+  plant::GearmotorPlant plants[3] = {plant::GearmotorPlant(drive::altitude_drive()),
+                                     plant::GearmotorPlant(drive::azimuth_drive()),
+                                     plant::GearmotorPlant(drive::azimuth_drive())};
   firmware::Bridge bridge[3] = {firmware::Bridge::off, firmware::Bridge::off, firmware::Bridge::off};
   float duty[3] = {};
   uint32_t time_us = 0;
@@ -43,7 +43,7 @@ int main() {
   static CostBoard b;
   static firmware::HeadController core(b, cost_config());
   protocol::Enable e;
-  e.axis_mask = 7;
+  e.axis_mask = protocol::kAllAxesMask;
   core.command(e);
   protocol::TelemetryRequest t;
   t.rate_hz = 1000;

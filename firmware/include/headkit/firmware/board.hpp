@@ -7,16 +7,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "headkit/shared/gearmotor.hpp"
+
 namespace headkit::firmware {
 
-// What an H-bridge does with its motor's winding.
-enum class Bridge : uint8_t {
-  off,    // every switch open: the winding floats and the axis coasts (moved by hand)
-  drive,  // switching at the commanded duty
-  brake,  // both low-side switches on: the winding shorted, so the back-EMF's own current
-          // brakes the axis (no power from the supply; needs no sensor; the stop of an
-          // axis whose loop cannot be trusted, and how a latched fault or e-stop rests)
-};
+using drive::Bridge;  // what an H-bridge does with its winding (shared/gearmotor.hpp)
 
 class Board {
  public:

@@ -26,7 +26,7 @@ struct GainBounds {
 
 constexpr GainBounds gain_bounds(float observer_bandwidth_rad_s, uint32_t loop_rate_hz) {
   const float by_observer = 0.6f * observer_bandwidth_rad_s;
-  const float by_rate = 2.0f * 3.14159265f * static_cast<float>(loop_rate_hz) / 30.0f;
+  const float by_rate = 2.0f * kPi_f * static_cast<float>(loop_rate_hz) / 30.0f;
   const float w_max = by_observer < by_rate ? by_observer : by_rate;
   return {w_max / 10.0f, w_max};
 }

@@ -59,6 +59,7 @@ class HeadController {
   // The endpoint's handler interface (protocol/firmware_endpoint.hpp).
   void identify(protocol::Identify& id);
   void stats(protocol::Stats& s);
+  void axis_model(uint8_t axis, protocol::AxisModelReport& report);
   void setpoint(const protocol::AxisTargets& t, uint32_t rx_time_us);
   void setpoint(const protocol::FixationTarget& t, uint32_t rx_time_us);
   NakReason command(const protocol::SetLimits& m);

@@ -4,12 +4,11 @@
 // Cortex-M4F has an FPU); freestanding, no allocation.
 #pragma once
 
+#include "headkit/shared/drive_model.hpp"
+
 namespace headkit::firmware {
 
-struct MotionLimits {
-  float max_velocity;      // rad/s, > 0
-  float max_acceleration;  // rad/s^2, > 0
-};
+using drive::MotionLimits;
 
 struct TrajectoryPoint {
   float position, velocity, acceleration;
@@ -44,9 +43,5 @@ class TrapezoidalTrajectory {
   float accel_time_ = 0, cruise_time_ = 0, decel_time_ = 0;
   float min_position_ = 0, max_position_ = 0;
 };
-
-// The shortest rest-to-rest time for a move of `distance` within `limits`: the bound the
-// saccade measurements are compared with.
-float time_optimal_duration(float distance, const MotionLimits& limits);
 
 }  // namespace headkit::firmware

@@ -17,6 +17,7 @@
 #include "headkit/head_geometry.hpp"
 #include "headkit/shared/eye.hpp"
 #include "headkit/protocol/head_state.hpp"
+#include "headkit/shared/drive_model.hpp"
 
 namespace headkit::device {
 
@@ -54,6 +55,14 @@ struct TelemetrySample {
   double host_time_us;      // its MCU stamp on the host clock (ClockSync): precise intervals
   double received_host_us;  // when the host got it: orders it against what the host sent
   protocol::Telemetry telemetry;
+};
+
+// One axis's drive as the head runs it (protocol AxisModelReport): SI units at the joint.
+struct AxisDrive {
+  drive::AxisModel model;
+  drive::AxisGains gains;
+  drive::MotionLimits board_saccade;  // the board's ceiling for saccades
+  double soft_min_rad = 0, soft_max_rad = 0;
 };
 
 struct MoveResult {
@@ -97,8 +106,8 @@ class HeadClient {
   // DeviceFault (naming every axis's state and the faults) if that does not come within
   // its time: enable, the axes holding (0.5 s); disable, the axes brought to rest and
   // released (1 s); estop, every axis decelerated to rest and braked (1 s).
-  HeadStatus enable(uint8_t axis_mask = 7);
-  HeadStatus disable(uint8_t axis_mask = 7);
+  HeadStatus enable(uint8_t axis_mask = protocol::kAllAxesMask);
+  HeadStatus disable(uint8_t axis_mask = protocol::kAllAxesMask);
   HeadStatus estop();
   // A saccade to these angles. InvalidArgument (naming the axis, the value and the limits)
   // if any is not finite or beyond a soft limit, DeviceFault if an axis is faulted or
@@ -121,6 +130,10 @@ class HeadClient {
   AxisAngles_deg look(Eye eye, double x_px, double y_px);
   // A pursuit target: where the axes are at host time `at_host_us` and how fast they move.
   void track(const AxisAngles_deg& position, const AxisAngles_deg& velocity_dps, double at_host_us);
+
+  // The drive model, gains and limits an axis runs on, as the head reports them (not as
+  // this host was built): what tune and bench servo compute their figures from.
+  AxisDrive axis_drive(int axis);
 
   // Records every telemetry frame until stop_recording().
   void start_recording();

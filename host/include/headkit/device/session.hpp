@@ -132,6 +132,9 @@ class Session {
 
   // Asks the firmware for its stats (loop time, load, link counters) and returns them.
   protocol::Stats request_stats();
+  // Asks the firmware for the drive model, gains and limits an axis (0..2) runs on.
+  // InvalidArgument for another axis; ProtocolError if no valid report came before the ack.
+  protocol::AxisModelReport request_axis_model(int axis);
   // The fault reports received since the last call (oldest first; at most 256 kept).
   std::vector<protocol::FaultReport> take_fault_reports();
   // How many reports of a code arrived since the session opened, and the last one's
@@ -212,6 +215,8 @@ class Session {
   ClockSync clock_;
   protocol::LossCounter telemetry_loss_;
   protocol::Stats stats_;
+  protocol::AxisModelReport axis_models_[protocol::kAxes];
+  bool axis_model_reported_[protocol::kAxes] = {};
   std::vector<protocol::FaultReport> fault_reports_;
   FaultTally fault_tallies_[protocol::kFaultCodeCount];
   TelemetryHandler telemetry_handler_;

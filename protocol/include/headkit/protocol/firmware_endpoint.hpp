@@ -11,6 +11,9 @@
 //   NakReason command(const M&)                   for each command M; 0 = executed
 //   void setpoint(const AxisTargets&, uint32_t rx_time_us)   and FixationTarget
 //   void stats(Stats&)                             loop time and load
+//   void axis_model(uint8_t axis, AxisModelReport&)  the drive model and gains it runs on
+// The endpoint calls these from on_byte (the board's receive path) only; a board cannot
+// reach them (HeadController keeps them private and befriends the endpoint).
 #pragma once
 
 #include <stddef.h>
@@ -65,7 +68,7 @@ class FirmwareEndpoint {
   uint32_t refused_setpoints() const { return refused_setpoints_; }
 
  private:
-  using Receiver = CommandReceiver<32, 8>;
+  using Receiver = CommandReceiver<32, kReceiveWindow>;
 
   template <class M>
   void emit(const M& m, uint16_t sequence) {
@@ -80,7 +83,7 @@ class FirmwareEndpoint {
     a.sequence = sequence;
     a.message_id = id;
     a.session_nonce = session_nonce_;
-    uint8_t p[16];
+    uint8_t p[payload_size<Ack>()];
     const size_t n = encode_payload(a, p);
     commands_.record_reply(sequence, Ack::kId, p, n);
     emit(a, reply_sequence_++);
@@ -94,7 +97,7 @@ class FirmwareEndpoint {
     k.detail = detail;
     k.session_nonce = session_nonce_;
     if (record) {
-      uint8_t p[16];
+      uint8_t p[payload_size<Nak>()];
       const size_t n = encode_payload(k, p);
       commands_.record_reply(sequence, Nak::kId, p, n);
     }
@@ -134,6 +137,7 @@ class FirmwareEndpoint {
     handler_.identify(id);
     id.protocol_version = kProtocolVersion;
     id.schema_hash = kSchemaHash;
+    id.receive_window = kReceiveWindow;
     emit(id, reply_sequence_++);
     return NakReason{};
   }
@@ -158,6 +162,14 @@ class FirmwareEndpoint {
     return NakReason{};
   }
   NakReason execute(const Ping&) { return NakReason{}; }
+  // Read-only, so answered to a host of any schema (a tool can show what a head runs).
+  NakReason execute(const AxisModelRequest& r) {
+    AxisModelReport m;
+    handler_.axis_model(r.axis, m);
+    m.axis = r.axis;
+    emit(m, reply_sequence_++);
+    return NakReason{};
+  }
   // What only takes motion away is obeyed from anyone on the wire: a host of another
   // schema (an older or newer headkit) can always stop the head.
   NakReason execute(const EStop& m) { return handler_.command(m); }

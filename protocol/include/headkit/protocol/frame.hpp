@@ -33,6 +33,12 @@ struct FrameHeader {
   uint32_t time_us = 0;  // 24 bits on the wire
 };
 inline constexpr uint32_t kTimeMask = 0xFFFFFFu;
+// How far the 24-bit stamp `stamp` lies from the full clock reading `reference_us`: the
+// nearest way round the 16.8 s wrap, within +-8.4 s.
+constexpr int32_t time_offset_us(uint32_t stamp, uint32_t reference_us) {
+  const uint32_t d = (stamp - reference_us) & kTimeMask;
+  return d >= (kTimeMask + 1) / 2 ? static_cast<int32_t>(d) - static_cast<int32_t>(kTimeMask + 1) : static_cast<int32_t>(d);
+}
 
 // Header and payload to wire bytes, delimiter included. Returns the byte count, or 0 if
 // the payload is longer than kMaxPayloadSize or `capacity` is short.

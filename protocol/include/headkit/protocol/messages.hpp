@@ -8,11 +8,16 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "headkit/protocol/enum_table.hpp"
+#include "headkit/protocol/head_state.hpp"
 #include "headkit/protocol/wire.hpp"
 
 namespace headkit::protocol {
 
-inline constexpr int kAxes = 3;  // alt, az_left, az_right
+inline constexpr int kAxes = 3;  // alt, az_left, az_right (kAxisNames)
+inline constexpr uint8_t kAllAxesMask = (1u << kAxes) - 1;  // Enable / Disable: every axis
+// Commands the firmware takes ahead of the one it waits for (Identify::receive_window).
+inline constexpr uint8_t kReceiveWindow = 8;
 
 // How a message travels (the reliability layer treats each class its own way).
 enum class Traffic : uint8_t {
@@ -123,6 +128,8 @@ struct SetLimits {
   }
 };
 
+inline constexpr int32_t kQ16One = 1 << 16;  // SetGains' fixed point: value x 2^16
+
 struct SetGains {
   HEADKIT_MESSAGE(0x21, "set_gains", command)
   uint8_t axis = 0;
@@ -161,14 +168,14 @@ struct Enable {
   HEADKIT_MESSAGE(0x23, "enable", command)
   uint8_t axis_mask = 0;
   template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("axis_mask", s.axis_mask); }
-  constexpr bool valid() const { return axis_mask != 0 && axis_mask < (1 << kAxes); }
+  constexpr bool valid() const { return axis_mask != 0 && (axis_mask & ~kAllAxesMask) == 0; }
 };
 
 struct Disable {
   HEADKIT_MESSAGE(0x24, "disable", command)
   uint8_t axis_mask = 0;
   template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("axis_mask", s.axis_mask); }
-  constexpr bool valid() const { return axis_mask != 0 && axis_mask < (1 << kAxes); }
+  constexpr bool valid() const { return axis_mask != 0 && (axis_mask & ~kAllAxesMask) == 0; }
 };
 
 struct EStop {
@@ -183,6 +190,66 @@ struct TelemetryRequest {
   uint16_t rate_hz = 0;  // 0 stops the stream
   template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("rate_hz", s.rate_hz); }
   constexpr bool valid() const { return rate_hz <= 10000; }
+};
+
+// The drive model and gains an axis runs on (shared/drive_model.hpp), as the firmware
+// holds them now: the tools tune and bench a head by what it reports, not by a model
+// compiled into them (as Klipper's MCU exports its constants). Answered with an
+// AxisModelReport.
+struct AxisModelRequest {
+  HEADKIT_MESSAGE(0x2A, "axis_model_request", command)
+  uint8_t axis = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("axis", s.axis); }
+  constexpr bool valid() const { return axis < kAxes; }
+};
+
+// SI units at the joint, as float (IEEE 754 binary32).
+struct AxisModelReport {
+  HEADKIT_MESSAGE(0x43, "axis_model_report", reply)
+  uint8_t axis = 0;
+  // drive::AxisModel
+  float inertia_kgm2 = 0, torque_per_amp_Nm = 0, volts_per_rad_s = 0, resistance_ohm = 0, supply_V = 0,
+        current_limit_A = 0, coulomb_friction_Nm = 0, viscous_friction_Nms = 0;
+  // drive::AxisGains, as running (set_gains changes them)
+  float position_kp_per_s = 0, velocity_kp_Nms = 0, velocity_ki_Nm_per_rad = 0, acceleration_ff = 0,
+        integrator_limit_Nm = 0;
+  // The board's saccade limits (set_trajectory and set_limits narrow the running ones;
+  // these are the ceiling) and the running soft limits.
+  float max_velocity_rad_s = 0, max_acceleration_rad_s2 = 0, soft_min_rad = 0, soft_max_rad = 0;
+  template <class S, class V> static constexpr void fields(S& s, V& v) {
+    v.field("axis", s.axis);
+    v.field("inertia_kgm2", s.inertia_kgm2);
+    v.field("torque_per_amp_Nm", s.torque_per_amp_Nm);
+    v.field("volts_per_rad_s", s.volts_per_rad_s);
+    v.field("resistance_ohm", s.resistance_ohm);
+    v.field("supply_V", s.supply_V);
+    v.field("current_limit_A", s.current_limit_A);
+    v.field("coulomb_friction_Nm", s.coulomb_friction_Nm);
+    v.field("viscous_friction_Nms", s.viscous_friction_Nms);
+    v.field("position_kp_per_s", s.position_kp_per_s);
+    v.field("velocity_kp_Nms", s.velocity_kp_Nms);
+    v.field("velocity_ki_Nm_per_rad", s.velocity_ki_Nm_per_rad);
+    v.field("acceleration_ff", s.acceleration_ff);
+    v.field("integrator_limit_Nm", s.integrator_limit_Nm);
+    v.field("max_velocity_rad_s", s.max_velocity_rad_s);
+    v.field("max_acceleration_rad_s2", s.max_acceleration_rad_s2);
+    v.field("soft_min_rad", s.soft_min_rad);
+    v.field("soft_max_rad", s.soft_max_rad);
+  }
+  // Every value finite; the ones that divide or bound positive.
+  constexpr bool valid() const {
+    const float positive[] = {inertia_kgm2, torque_per_amp_Nm, volts_per_rad_s, resistance_ohm, supply_V,
+                              current_limit_A, max_velocity_rad_s, max_acceleration_rad_s2};
+    for (float x : positive) {
+      if (!(x > 0 && x < 3.0e38f)) return false;
+    }
+    const float any[] = {coulomb_friction_Nm, viscous_friction_Nms, position_kp_per_s, velocity_kp_Nms,
+                         velocity_ki_Nm_per_rad, acceleration_ff, integrator_limit_Nm, soft_min_rad, soft_max_rad};
+    for (float x : any) {
+      if (!(x > -3.0e38f && x < 3.0e38f)) return false;
+    }
+    return axis < kAxes && soft_min_rad < soft_max_rad;
+  }
 };
 
 struct StatsRequest {
@@ -216,20 +283,24 @@ struct Ack {
 };
 
 // Why a command was refused.
-enum class NakReason : uint8_t {
-  unknown_message = 1,
-  wrong_length = 2,
-  out_of_range = 3,
-  beyond_limits = 4,
-  schema_mismatch = 5,
-  not_enabled = 6,
-  faulted = 7,
-  not_synced = 8,  // no session: the host must handshake (identify with the sync flag)
-  resend = 9,      // not a refusal: "a command is missing, send `sequence` again"
-  version_mismatch = 10,  // the frame was of another protocol version; detail: the firmware's
-  not_at_rest = 11,       // enable of an axis still moving (braked or released): wait for rest
-};
-inline constexpr uint8_t kLastNakReason = 11;
+#define HEADKIT_NAK_REASONS(X)                                                                       \
+  X(unknown_message, 1)                                                                              \
+  X(wrong_length, 2)                                                                                 \
+  X(out_of_range, 3)                                                                                 \
+  X(beyond_limits, 4)                                                                                \
+  X(schema_mismatch, 5)                                                                              \
+  X(not_enabled, 6)                                                                                  \
+  X(faulted, 7)                                                                                      \
+  X(not_synced, 8)       /* no session: the host must handshake (identify with the sync flag) */     \
+  X(resend, 9)           /* not a refusal: "a command is missing, send `sequence` again" */         \
+  X(version_mismatch, 10) /* the frame was of another protocol version; detail: the firmware's */   \
+  X(not_at_rest, 11)     /* enable of an axis still moving (braked or released): wait for rest */
+
+enum class NakReason : uint8_t { HEADKIT_NAK_REASONS(HEADKIT_ENUM_VALUE) };
+inline constexpr EnumName kNakReasonNames[] = {HEADKIT_NAK_REASONS(HEADKIT_ENUM_NAME)};
+inline constexpr uint8_t kLastNakReason = sizeof kNakReasonNames / sizeof kNakReasonNames[0];
+static_assert(dense_from(kNakReasonNames, 1), "Nak reasons are 1, 2, 3, ... (0 is 'executed')");
+constexpr const char* nak_name(uint8_t r) { return name_in(kNakReasonNames, r); }
 
 struct Nak {
   HEADKIT_MESSAGE(0x31, "nak", reply)
@@ -355,9 +426,10 @@ struct DebugText {
 
 template <class... M>
 struct MessageList {};
-using AllMessages = MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, SetTrajectory, Enable,
-                                Disable, EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ping, Ack, Nak, Telemetry,
-                                Stats, SchemaReport, FaultReport, DebugText>;
+using AllMessages =
+    MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, SetTrajectory, Enable, Disable,
+                EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ping, AxisModelRequest, Ack, Nak, Telemetry, Stats,
+                SchemaReport, AxisModelReport, FaultReport, DebugText>;
 
 template <class M>
 struct Tag {
@@ -401,8 +473,19 @@ DecodeError decode_payload(const uint8_t* in, size_t size, M& m) {
   return m.valid() ? DecodeError::none : DecodeError::out_of_range;
 }
 
+// The wire enums a message carries, folded into its hash (and so into the schema's): a
+// renumbered fault code changes the hash of Telemetry and FaultReport.
+template <class M>
+constexpr void fold_enums(wire::Hasher&, Tag<M>) {}
+constexpr void fold_enums(wire::Hasher& h, Tag<Telemetry>) {
+  fold_table(h, "AxisState", kAxisStateNames);
+  fold_table(h, "FaultCode", kFaultCodeNames);
+}
+constexpr void fold_enums(wire::Hasher& h, Tag<FaultReport>) { fold_table(h, "FaultCode", kFaultCodeNames); }
+constexpr void fold_enums(wire::Hasher& h, Tag<Nak>) { fold_table(h, "NakReason", kNakReasonNames); }
+
 // The fingerprint of the whole schema: every message's id, name, class and fields in
-// order. Both ends compute it from this header; a host whose hash differs refuses to
+// order, and the enum tables it carries. Both ends compute it from this header; a host whose hash differs refuses to
 // enable motors.
 template <class... M>
 constexpr uint32_t schema_hash(MessageList<M...>) {
@@ -414,6 +497,7 @@ constexpr uint32_t schema_hash(MessageList<M...>) {
     h.byte(static_cast<uint8_t>(Msg::kTraffic));
     const Msg m{};
     Msg::fields(m, h);
+    fold_enums(h, tag);
   };
   (one(Tag<M>{}), ...);
   return h.hash;

@@ -16,6 +16,10 @@
 
 namespace headkit::protocol {
 
+// The largest answer a command receiver keeps for resending: an Ack or a Nak.
+inline constexpr size_t kAnswerPayloadSize =
+    payload_size<Ack>() > payload_size<Nak>() ? payload_size<Ack>() : payload_size<Nak>();
+
 // Header flag: this command restarts the command sequence at its number (the first
 // command of a session, which is the identify request).
 inline constexpr uint8_t kFlagSync = 0x01;
@@ -142,8 +146,10 @@ class CommandReceiver {
     return cached(sequence) != nullptr ? Verdict::duplicate : Verdict::too_old;
   }
 
-  // The reply sent for the command just executed (an Ack or a Nak, as encoded bytes).
+  // The reply sent for the command just executed (an Ack or a Nak, as encoded bytes; a
+  // longer one is not kept).
   void record_reply(uint16_t sequence, uint8_t message_id, const uint8_t* payload, size_t size) {
+    if (size > kAnswerPayloadSize) return;
     Reply& r = replies_[sequence % Window];
     r.valid = true;
     r.sequence = sequence;
@@ -158,7 +164,7 @@ class CommandReceiver {
     uint16_t sequence = 0;
     uint8_t message_id = 0;
     uint8_t size = 0;
-    uint8_t payload[16] = {};  // an Ack or a Nak
+    uint8_t payload[kAnswerPayloadSize] = {};  // an Ack or a Nak
   };
   const Reply* cached(uint16_t sequence) const {
     const Reply& r = replies_[sequence % Window];

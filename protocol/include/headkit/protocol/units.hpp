@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "headkit/protocol/messages.hpp"
+
 namespace headkit::protocol {
 
 inline constexpr double kStepsPerDegree = 4294967296.0 / 360.0;
@@ -23,12 +25,16 @@ constexpr double deg_of_steps(int32_t steps) { return static_cast<double>(steps)
 constexpr int32_t steps_per_ms_of_dps(double dps) { return saturate_round(dps * kStepsPerDegree / 1e3); }
 constexpr int32_t steps_per_ms2_of_dps2(double dps2) { return saturate_round(dps2 * kStepsPerDegree / 1e6); }
 
-// Telemetry's compact fields: following error in 2^-20 turn, velocity in 2^-12 turn/s.
-constexpr double deg_of_following_error(int16_t e) { return e * 360.0 / 1048576.0; }
-constexpr double dps_of_telemetry_velocity(int16_t v) { return v * 360.0 / 4096.0; }
+// Telemetry's compact fields (their units are Telemetry's constants).
+constexpr double deg_of_following_error(int16_t e) {
+  return e * static_cast<double>(Telemetry::kFollowingErrorStepsPerUnit) / kStepsPerDegree;
+}
+constexpr double dps_of_telemetry_velocity(int16_t v) {
+  return v * static_cast<double>(Telemetry::kVelocityStepsPerSecondPerUnit) / kStepsPerDegree;
+}
 
-// Gains travel as Q16 fixed point.
-constexpr int32_t q16_of(double x) { return saturate_round(x * 65536.0); }
-constexpr double of_q16(int32_t q) { return q / 65536.0; }
+// Gains travel as Q16 fixed point (SetGains).
+constexpr int32_t q16_of(double x) { return saturate_round(x * kQ16One); }
+constexpr double of_q16(int32_t q) { return q / static_cast<double>(kQ16One); }
 
 }  // namespace headkit::protocol

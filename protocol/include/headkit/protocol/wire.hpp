@@ -1,4 +1,4 @@
-// Little-endian field codecs over a bounded buffer, and the visitors that give every
+// Little-endian field codecs (floats as their IEEE 754 bits) over a bounded buffer, and the visitors that give every
 // message its encoder, decoder, size and schema hash from one field list. Freestanding.
 #pragma once
 
@@ -41,6 +41,7 @@ template <> struct TypeCode<uint16_t> { static constexpr uint32_t value = 3; };
 template <> struct TypeCode<int16_t> { static constexpr uint32_t value = 4; };
 template <> struct TypeCode<uint32_t> { static constexpr uint32_t value = 5; };
 template <> struct TypeCode<int32_t> { static constexpr uint32_t value = 6; };
+template <> struct TypeCode<float> { static constexpr uint32_t value = 7; };  // IEEE 754 binary32
 
 template <class T>
 constexpr size_t size_of() { return sizeof(T); }
@@ -92,6 +93,7 @@ struct Hasher {
 struct Writer {
   uint8_t* out;
   size_t at = 0;
+  void put(float v) { put(__builtin_bit_cast(uint32_t, v)); }
   template <class T>
   void put(T v) {
     using U = typename Unsigned<T>::type;
@@ -126,9 +128,10 @@ struct Reader {
   }
   template <class T>
   void field(const char*, T& v) { v = get<T>(); }
+  void field(const char*, float& v) { v = __builtin_bit_cast(float, get<uint32_t>()); }
   template <class T, size_t N>
   void field(const char*, T (&v)[N]) {
-    for (size_t i = 0; i < N; ++i) v[i] = get<T>();
+    for (size_t i = 0; i < N; ++i) field("", v[i]);
   }
   template <size_t N>
   void field(const char*, Text<N>& t) {

@@ -11,14 +11,13 @@
 
 #include <stdint.h>
 
-#include "headkit/firmware/board.hpp"
-#include "headkit/firmware/gearmotor.hpp"
+#include "headkit/shared/gearmotor.hpp"
 
 namespace headkit::plant {
 
 class GearmotorPlant {
  public:
-  explicit GearmotorPlant(const firmware::GearmotorData& data, float substep_s = 25e-6f);
+  explicit GearmotorPlant(const drive::GearmotorData& data, float substep_s = 25e-6f);
 
   // Advances by dt (a whole number of substeps is taken) with the bridge
   //   drive: at `duty` in [-1, 1] of the supply, the current clamped to the bridge's limit;
@@ -27,7 +26,7 @@ class GearmotorPlant {
   //   brake: the winding shorted (0 V across it, L di/dt = -R i - kE w): the back-EMF's own
   //          current brakes the motor; the bridge's current limit does not act (its
   //          chopper is off), so the current is what the winding and the speed make it.
-  void step(float dt_s, firmware::Bridge mode, float duty);
+  void step(float dt_s, drive::Bridge mode, float duty);
 
   int32_t encoder_counts() const;
   float load_angle_rad() const { return load_angle_; }       // what the camera sees
@@ -42,12 +41,12 @@ class GearmotorPlant {
   // Fault injection for tests: the encoder's A and B channels swapped (it counts backwards).
   void reverse_encoder() { encoder_reversed_ = !encoder_reversed_; }
 
-  const firmware::GearmotorData& data() const { return data_; }
+  const drive::GearmotorData& data() const { return data_; }
 
  private:
-  void substep(float h, firmware::Bridge mode, float volts);
+  void substep(float h, drive::Bridge mode, float volts);
 
-  firmware::GearmotorData data_;
+  drive::GearmotorData data_;
   float substep_s_;
   float current_decay_;  // exp(-h R / L) for one substep
   // Joint-referred motor side and load side.
@@ -60,11 +59,5 @@ class GearmotorPlant {
   bool encoder_reversed_ = false;
   int32_t frozen_counts_ = 0;
 };
-
-// The shortest time the plant itself allows for a rest-to-rest move of `distance_rad`:
-// full current (or whatever the supply leaves after the back-EMF) to accelerate, full
-// braking current to stop, friction against it both ways. The bound saccades are
-// measured against.
-float time_optimal_bound_s(const firmware::GearmotorData& data, float distance_rad);
 
 }  // namespace headkit::plant
