@@ -1,5 +1,6 @@
-// The head's device session: HeadClient in degrees, as in C++. Blocking calls release the
-// GIL, so a program's other threads (a camera grabber) keep running while the head moves.
+// The head's device session. Radians in and out, as everywhere in the Python API (the C++
+// HeadClient speaks degrees; the conversion is here, at the edge). Blocking calls release
+// the GIL, so a program's other threads (a camera grabber) keep running while the head moves.
 #include <pybind11/chrono.h>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -7,7 +8,8 @@
 #include "headkit/device/gaze_hold.hpp"
 #include "headkit/device/head_client.hpp"
 #include "headkit/protocol/units.hpp"
-#include "numpy_views.hpp"
+#include "named_pose.hpp"
+#include "vision_batches.hpp"
 
 namespace headkit::python {
 namespace {
@@ -20,9 +22,9 @@ py::dict status_dict(const HeadStatus& st) {
   for (const auto& a : st.axes) {
     py::dict d;
     d["name"] = a.name;
-    d["position_deg"] = a.position_deg;
-    d["velocity_dps"] = a.velocity_dps;
-    d["following_error_deg"] = a.following_error_deg;
+    d["position_rad"] = deg_to_rad(a.position_deg);
+    d["velocity_rad_s"] = deg_to_rad(a.velocity_dps);
+    d["following_error_rad"] = deg_to_rad(a.following_error_deg);
     d["effort_percent"] = a.effort_percent;
     d["state"] = protocol::axis_state_name(static_cast<uint8_t>(a.state));
     axes.append(d);
@@ -44,34 +46,35 @@ py::dict recording_dict(const std::vector<device::TelemetrySample>& samples) {
     const auto& s = samples[static_cast<size_t>(i)];
     time.mutable_at(i) = s.host_time_us;
     for (int a = 0; a < 3; ++a) {
-      position.mutable_at(i, a) = protocol::deg_of_steps(s.telemetry.position[a]);
-      velocity.mutable_at(i, a) = protocol::dps_of_telemetry_velocity(s.telemetry.velocity[a]);
+      position.mutable_at(i, a) = deg_to_rad(protocol::deg_of_steps(s.telemetry.position[a]));
+      velocity.mutable_at(i, a) = deg_to_rad(protocol::dps_of_telemetry_velocity(s.telemetry.velocity[a]));
       effort.mutable_at(i, a) = s.telemetry.effort[a];
     }
   }
   py::dict d;
   d["host_time_us"] = time;
-  d["position_deg"] = position;
-  d["velocity_dps"] = velocity;
+  d["position_rad"] = position;
+  d["velocity_rad_s"] = velocity;
   d["effort_percent"] = effort;
   return d;
 }
 
-std::array<double, 3> three(const std::vector<double>& v, const char* what) {
+// Three radians (alt, az_left, az_right) as the C++ client's degrees.
+device::AxisAngles_deg degrees_of_three(const std::vector<double>& v, const char* what) {
   if (v.size() != 3) throw InvalidArgument(std::string(what) + " must be three values: alt, az_left, az_right");
-  return {v[0], v[1], v[2]};
+  return device::degrees_of(HeadAngles{v[0], v[1], v[2]});
 }
 
 }  // namespace
 
 void bind_device(py::module_& m) {
   py::class_<device::SwayMotion>(m, "SwayMotion",
-                                 "FLANGE swaying from rest and back about `centre`: along `direction` and about `axis` "
+                                 "FLANGE swaying from rest and back about `centre` (a Pose(LAB <- FLANGE)): along `direction` and about `axis` "
                                  "(LAB), both on -cos(2 pi f t)/2, peaking at the given speeds")
-      .def(py::init([](const Array& centre, const Array& direction, double peak_speed_mm_s, const Array& axis,
+      .def(py::init([](const py::object& centre, const Array& direction, double peak_speed_mm_s, const Array& axis,
                        double peak_rate_rad_s, double frequency_hz) {
              device::SwayMotion s;
-             s.centre = Pose<Lab, Flange>::from_matrix(matrix4_of(centre, "centre"));
+             s.centre = typed_pose<Lab, Flange>(centre, "centre");
              s.direction = vector3(direction, "direction");
              s.peak_speed_mm_s = peak_speed_mm_s;
              s.axis = vector3(axis, "axis");
@@ -84,11 +87,11 @@ void bind_device(py::module_& m) {
            py::arg("peak_rate_rad_s"), py::arg("frequency_hz") = 1.0)
       .def("at", [](const device::SwayMotion& s, double t_s) {
              const device::FlangeState f = s.at(t_s);
-             return py::make_tuple(matrix4(f.pose.matrix()), Eigen::Vector3d(f.twist.linear_mm_s),
+             return py::make_tuple(named(f.pose), Eigen::Vector3d(f.twist.linear_mm_s),
                                    Eigen::Vector3d(f.twist.angular_rad_s));
-           }, py::arg("t_s"), "(FLANGE in LAB 4 x 4, origin velocity mm/s, angular velocity rad/s) at t seconds");
+           }, py::arg("t_s"), "(Pose(LAB <- FLANGE), origin velocity mm/s, angular velocity rad/s) at t seconds");
 
-  py::class_<HeadClient>(m, "HeadClient", "The head over its serial protocol: degrees in and out")
+  py::class_<HeadClient>(m, "HeadClient", "The head over its serial protocol: radians in and out")
       .def(py::init([](const std::string& port, uint16_t telemetry_hz) {
              py::gil_scoped_release unlocked;
              return HeadClient::open(port, telemetry_hz);
@@ -108,43 +111,51 @@ void bind_device(py::module_& m) {
       .def("disable", [](HeadClient& h, uint8_t mask) { py::gil_scoped_release u; h.disable(mask); },
            py::arg("axis_mask") = 7)
       .def("estop", [](HeadClient& h) { py::gil_scoped_release u; h.estop(); })
-      .def("limits_deg", [](const HeadClient& h) {
+      .def("limits_rad", [](const HeadClient& h) {
              py::list out;
-             for (int a = 0; a < 3; ++a) out.append(py::make_tuple(h.min_deg(a), h.max_deg(a)));
+             for (int a = 0; a < 3; ++a) out.append(py::make_tuple(deg_to_rad(h.min_deg(a)), deg_to_rad(h.max_deg(a))));
              return out;
-           }, "[(min, max)] per axis, as the firmware reported them")
+           }, "[(min, max)] radians per axis, the soft limits the firmware reported")
       .def("move_to", [](HeadClient& h, const std::vector<double>& target) {
-             const auto t = three(target, "target_deg");
+             const auto t = degrees_of_three(target, "target_rad");
              py::gil_scoped_release u;
              h.move_to(t);
-           }, py::arg("target_deg"), "a saccade to (alt, az_left, az_right) degrees; refused beyond a soft limit")
-      .def("wait_settled", [](HeadClient& h, double tolerance_deg, double timeout_s) {
+           }, py::arg("target_rad"),
+           "a saccade to (alt, az_left, az_right) radians (what fixate and fixate_lab return); refused beyond a "
+           "soft limit")
+      .def("wait_settled", [](HeadClient& h, double tolerance_rad, double timeout_s) {
              device::MoveResult r;
              {
                py::gil_scoped_release u;
-               r = h.wait_settled(tolerance_deg, std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
+               r = h.wait_settled(rad_to_deg(tolerance_rad), std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
              }
              py::dict d = status_dict(r.final);
              d["settle_ms"] = r.settle_ms;
              return d;
-           }, py::arg("tolerance_deg") = 0.05, py::arg("timeout_s") = 3.0)
+           }, py::arg("tolerance_rad") = deg_to_rad(0.05), py::arg("timeout_s") = 3.0,
+           "waits until every axis holds within tolerance of the last target; its status and settle_ms")
       .def("look", [](HeadClient& h, const std::string& eye, double x_px, double y_px) {
              const Eye e = eye_of(eye);
-             py::gil_scoped_release u;
-             return h.look(e, x_px, y_px);
-           }, py::arg("eye"), py::arg("x_px"), py::arg("y_px"), "centre a pixel in one eye; the target angles, deg")
+             device::AxisAngles_deg target{};
+             {
+               py::gil_scoped_release u;
+               target = h.look(e, x_px, y_px);
+             }
+             return angles_tuple(device::radians_of(target));
+           }, py::arg("eye"), py::arg("x_px"), py::arg("y_px"),
+           "centre a pixel in one eye; the target (alt, az_left, az_right), radians")
       .def("track", [](HeadClient& h, const std::vector<double>& position, const std::vector<double>& velocity,
                        double at_host_us) {
-             const auto p = three(position, "position_deg"), v = three(velocity, "velocity_dps");
+             const auto p = degrees_of_three(position, "position_rad"), v = degrees_of_three(velocity, "velocity_rad_s");
              py::gil_scoped_release u;
              h.track(p, v, at_host_us);
-           }, py::arg("position_deg"), py::arg("velocity_dps"), py::arg("at_host_us"),
+           }, py::arg("position_rad"), py::arg("velocity_rad_s"), py::arg("at_host_us"),
            "a pursuit target: where the axes are at host time at_host_us (see host_time_us) and how fast they move")
       .def("host_time_us", [](HeadClient& h) { return static_cast<double>(h.session().host_time_us()); },
            "the session's clock, us: the time base of track() and of recordings")
       .def("start_recording", &HeadClient::start_recording)
       .def("stop_recording", [](HeadClient& h) { return recording_dict(h.stop_recording()); },
-           "every telemetry frame since start_recording(): host_time_us (N,), position_deg, velocity_dps, "
+           "every telemetry frame since start_recording(): host_time_us (N,), position_rad, velocity_rad_s, "
            "effort_percent (N, 3)")
       .def("hold_gaze", [](HeadClient& h, const Array& target_lab, const device::SwayMotion& sway, double duration_s,
                            bool feed_forward, double stream_hz) {

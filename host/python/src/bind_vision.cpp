@@ -1,12 +1,15 @@
-// The camera, projection and stereo over NumPy batches, and the gaze Jacobians.
+// The camera, projection and stereo over NumPy batches, aiming from a pixel, and the gaze
+// and image Jacobians. Angles in radians.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <limits>
+
 #include "headkit/headkit.hpp"
-#include "numpy_views.hpp"
+#include "named_pose.hpp"
+#include "vision_batches.hpp"
 
 namespace headkit::python {
-namespace {
 
 Array project_through(const Intrinsics& camera, const RigidTransform& world_to_camera, const Array& points) {
   const auto p = columns_of<3>(points, "points");
@@ -30,6 +33,13 @@ Array triangulate_through(const StereoRig& rig, const Array& left, const Array& 
   return out;
 }
 
+namespace {
+
+Pixel pixel_of(const Array& a, const char* what) {
+  if (a.size() != 2) throw InvalidArgument(std::string(what) + " must be two values (x_hat, y_hat)");
+  return {a.data()[0], a.data()[1]};
+}
+
 }  // namespace
 
 void bind_vision(py::module_& m) {
@@ -39,16 +49,30 @@ void bind_vision(py::module_& m) {
       .def_readwrite("aspect", &Intrinsics::aspect)
       .def_readwrite("centre_x_px", &Intrinsics::centre_x_px)
       .def_readwrite("centre_y_px", &Intrinsics::centre_y_px)
+      .def("validate", &Intrinsics::validate, "raises InvalidArgument unless f, s are positive and the centre finite")
       .def("project", [](const Intrinsics& c, const Array& points) {
              c.validate();
              return project_through(c, RigidTransform::identity(), points);
            }, py::arg("points_camera_mm"), "camera-frame points (N, 3) to pixels (N, 2)");
 
-  m.def("project", [](const std::string& eye, double alt, double az, const Array& points, const Intrinsics& camera) {
-          const RigidTransform cam = cam_pos_transform(HeadGeometry(), eye_of(eye), alt, az);
+  m.def("project", [](const std::string& eye, double alt, double az, const Array& points, const Intrinsics& camera,
+                      const HeadGeometry& g) {
+          const RigidTransform cam = cam_pos_transform(g, eye_of(eye), alt, az);
           return project_through(camera, cam.inverse(), points);
-        }, py::arg("eye"), py::arg("alt"), py::arg("az"), py::arg("points_flange_mm"), py::arg("camera") = Intrinsics(),
+        }, py::arg("eye"), py::arg("alt_rad"), py::arg("az_rad"), py::arg("points_flange_mm"),
+        py::arg("camera") = Intrinsics(), py::arg("geometry") = HeadGeometry(),
         "FLANGE points (N, 3) to pixels (N, 2) in one eye at (alt, az) radians; raises BehindCamera");
+
+  m.def("centre_pixel", [](const std::string& eye, const std::pair<double, double>& current, const Array& pixel,
+                           double depth_mm, const Intrinsics& camera, const HeadGeometry& g) {
+          const EyeAngles a = centre_pixel(g, camera, eye_of(eye), {current.first, current.second},
+                                           pixel_of(pixel, "the pixel"), depth_mm);
+          return py::make_tuple(a.alt_rad, a.az_rad);
+        }, py::arg("eye"), py::arg("current_rad"), py::arg("pixel"),
+        py::arg("depth_mm") = std::numeric_limits<double>::infinity(), py::arg("camera") = Intrinsics(),
+        py::arg("geometry") = HeadGeometry(),
+        "the eye's new (alt, az) radians, from (alt, az) now, that bring what is seen at the pixel to the image "
+        "centre, exactly, for a point at camera depth depth_mm on that pixel's ray (default: a direction)");
 
   py::enum_<StereoStatus>(m, "StereoStatus")
       .value("ok", StereoStatus::ok)
@@ -56,12 +80,11 @@ void bind_vision(py::module_& m) {
       .value("behind_camera", StereoStatus::behind_camera)
       .value("invalid_input", StereoStatus::invalid_input);
 
-  py::class_<StereoRig>(m, "StereoRig", "Both eyes at given angles: triangulation in FLANGE")
-      .def(py::init([](double alt, double az_l, double az_r, const Intrinsics& l, const Intrinsics& r) {
-             return StereoRig(HeadGeometry(), {alt, az_l, az_r}, l, r);
-           }),
-           py::arg("alt"), py::arg("az_left"), py::arg("az_right"), py::arg("left") = Intrinsics(),
-           py::arg("right") = Intrinsics())
+  py::class_<StereoRig>(m, "StereoRig", "Both eyes at given angles (radians): triangulation in FLANGE")
+      .def(py::init([](double alt, double az_l, double az_r, const Intrinsics& l, const Intrinsics& r,
+                       const HeadGeometry& g) { return StereoRig(g, {alt, az_l, az_r}, l, r); }),
+           py::arg("alt_rad"), py::arg("az_left_rad"), py::arg("az_right_rad"), py::arg("left") = Intrinsics(),
+           py::arg("right") = Intrinsics(), py::arg("geometry") = HeadGeometry())
       .def("triangulate", [](const StereoRig& rig, const Array& l, const Array& r, const std::string& method) {
              return triangulate_through(rig, l, r, method, nullptr);
            }, py::arg("left"), py::arg("right"), py::arg("method") = "optimal",
@@ -83,27 +106,27 @@ void bind_vision(py::module_& m) {
            }, py::arg("left"), py::arg("right"), py::arg("method") = "optimal", py::arg("pixel_sigma_px") = 1.0,
            "one point with its residuals and first-order covariance (FLANGE, mm)");
 
-  auto robot = py::reinterpret_borrow<py::class_<RobotConfig>>(m.attr("RobotConfig"));
-  robot
-      .def("project", [](const RobotConfig& r, const std::string& eye, const Array& points, const Intrinsics& camera) {
-             const RigidTransform cam = eye_of(eye) == Eye::left ? r.camera_in_lab<Eye::left>().transform()
-                                                                 : r.camera_in_lab<Eye::right>().transform();
-             return project_through(camera, cam.inverse(), points);
-           }, py::arg("eye"), py::arg("points_lab_mm"), py::arg("camera") = Intrinsics(),
-           "LAB points (N, 3) to pixels (N, 2) in one eye at the head's current angles")
-      .def("triangulate", [](const RobotConfig& r, const Array& l, const Array& rt, const std::string& method) {
-             return triangulate_through(r.head().stereo_rig(), l, rt, method, &r.flange_in_lab().transform());
-           }, py::arg("left"), py::arg("right"), py::arg("method") = "optimal",
-           "pixels (N, 2) in each eye to LAB points (N, 3) at the head's current angles");
-
-  m.def("fixation_jacobian", [](const Array& p) {
-          return fixation_jacobian(HeadGeometry(), Point<Flange>(vector3(p, "the point")));
-        }, py::arg("point_flange_mm"), "d(alt, az_left, az_right)/d(point in FLANGE): 3 x 3, rad per mm");
-  m.def("gaze_jacobian", [](const Array& flange_in_lab, const Array& target_lab) {
-          return gaze_jacobian(HeadGeometry(), Pose<Lab, Flange>::from_matrix(matrix4_of(flange_in_lab, "flange_in_lab")),
+  m.def("fixation_jacobian", [](const Array& p, const HeadGeometry& g) {
+          return fixation_jacobian(g, Point<Flange>(vector3(p, "the point")));
+        }, py::arg("point_flange_mm"), py::arg("geometry") = HeadGeometry(),
+        "d(alt, az_left, az_right)/d(point in FLANGE): 3 x 3, rad per mm");
+  m.def("gaze_jacobian", [](const py::object& flange_in_lab, const Array& target_lab, const HeadGeometry& g) {
+          return gaze_jacobian(g, typed_pose<Lab, Flange>(flange_in_lab, "flange_in_lab"),
                                Point<Lab>(vector3(target_lab, "the target")));
-        }, py::arg("flange_in_lab"), py::arg("target_lab_mm"),
-        "head rates = G [v; w] that hold a LAB point while FLANGE moves with twist (v mm/s, w rad/s in LAB): 3 x 6");
+        }, py::arg("flange_in_lab"), py::arg("target_lab_mm"), py::arg("geometry") = HeadGeometry(),
+        "head rates (rad/s) = G [v; w] that hold a LAB point while FLANGE (a Pose(LAB <- FLANGE) or 4 x 4) moves "
+        "with twist (v mm/s, w rad/s in LAB): 3 x 6");
+  m.def("image_jacobian", [](const std::string& eye, const std::pair<double, double>& angles,
+                             const py::object& flange_in_lab, const Array& target_lab, const Intrinsics& camera,
+                             const HeadGeometry& g) {
+          const ImageJacobian j = image_jacobian(g, camera, eye_of(eye), {angles.first, angles.second},
+                                                 typed_pose<Lab, Flange>(flange_in_lab, "flange_in_lab"),
+                                                 Point<Lab>(vector3(target_lab, "the target")));
+          return py::make_tuple(Eigen::MatrixXd(j.flange_twist), Eigen::MatrixXd(j.eye_rates));
+        }, py::arg("eye"), py::arg("angles_rad"), py::arg("flange_in_lab"), py::arg("target_lab_mm"),
+        py::arg("camera") = Intrinsics(), py::arg("geometry") = HeadGeometry(),
+        "(J_twist 2 x 6, J_eye 2 x 2): a LAB point's pixel velocity in one eye at (alt, az) radians is "
+        "J_twist [v; w] + J_eye [d alt; d az] px/s (v mm/s, w and the eye rates rad/s)");
 }
 
 }  // namespace headkit::python

@@ -1,5 +1,5 @@
-// `import headkit`: the host library for Python vision programs. Angles are radians, as in
-// the C++ library, except the device session, which like HeadClient speaks degrees.
+// `import headkit`: the host library for Python vision programs. Every angle is in radians,
+// the device session's too (README.md, "Python"); degrees only where a name says so.
 #include "numpy_views.hpp"
 #include "headkit/device/head_client.hpp"
 #include "headkit/shared/version.hpp"
@@ -22,7 +22,9 @@ PYBIND11_MODULE(_headkit, m) {
   py::register_exception<headkit::device::ProtocolError>(m, "ProtocolError", error.ptr());
   py::register_exception<headkit::device::DeviceFault>(m, "DeviceFault", error.ptr());
   py::register_exception<headkit::device::LinkBehind>(m, "LinkBehind", error.ptr());
+  headkit::python::bind_pose(m);
   headkit::python::bind_kinematics(m);
   headkit::python::bind_vision(m);
+  headkit::python::bind_robot(m);
   headkit::python::bind_device(m);
 }

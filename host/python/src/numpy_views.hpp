@@ -68,8 +68,11 @@ inline Eye eye_of(const std::string& name) {
   throw InvalidArgument("eye must be 'left' or 'right', not '" + name + "'");
 }
 
+// In this order: each registers types the later ones take as arguments.
+void bind_pose(py::module_& m);
 void bind_kinematics(py::module_& m);
 void bind_vision(py::module_& m);
+void bind_robot(py::module_& m);
 void bind_device(py::module_& m);
 
 }  // namespace headkit::python
