@@ -1,11 +1,27 @@
 #!/usr/bin/env bash
 # usage: run_consumer_test.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR CXX [CXXFLAGS [EXAMPLE_SOURCE]]
-# EXAMPLE_SOURCE (tools/examples/vision_program) is built the same way and run against the
-# installed headkit-sim.
+# CONSUMER_SOURCE/device.cpp is built through pkg-config and run against the installed
+# headkit-sim; EXAMPLE_SOURCE (tools/examples/vision_program) is built with find_package
+# and run against it too.
 set -euo pipefail
 build=$1 src=$2 work=$3 cxx=$4 flags=${5:-} example=${6:-}
 rm -rf "$work" && mkdir -p "$work"
 prefix="$work/prefix"
+sim=""
+trap 'if [[ -n "$sim" ]]; then kill "$sim" 2>/dev/null || true; fi' EXIT
+# start_sim NAME: the installed headkit-sim in the background; its pty in $port.
+start_sim() {
+  "$prefix/bin/headkit-sim" >"$work/sim-$1.out" 2>"$work/sim-$1.err" &
+  sim=$!
+  port=""
+  for _ in $(seq 100); do
+    port=$(sed -n 's/^port: //p' "$work/sim-$1.out" | head -1)
+    [[ -n "$port" ]] && return 0
+    sleep 0.1
+  done
+  echo "headkit-sim printed no port"; cat "$work/sim-$1.err"; exit 1
+}
+stop_sim() { kill "$sim" 2>/dev/null || true; wait "$sim" 2>/dev/null || true; sim=""; }
 cmake --install "$build" --prefix "$prefix" >"$work/install.log"
 test -x "$prefix/bin/headkit" || { echo "the CLI was not installed"; exit 1; }
 "$prefix/bin/headkit" --version
@@ -28,24 +44,25 @@ if [[ -x "$prefix/bin/headkit" ]]; then
 fi
 # shellcheck disable=SC2046
 # shellcheck disable=SC2086
-"$cxx" -std=c++17 $flags "$src/main.cpp" -o "$work/consumer-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --static --cflags --libs headkit)
+"$cxx" -std=c++17 $flags "$src/main.cpp" -o "$work/consumer-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs headkit)
 "$work/consumer-pc"
 
-# 3. The example vision program, against the installed simulator.
+# 3. A device program through pkg-config, as most users type it (no --static): it opens a
+# HeadClient, so libserialport must come with `--libs` for the static libheadkit.
+# shellcheck disable=SC2046
+# shellcheck disable=SC2086
+"$cxx" -std=c++17 $flags "$src/device.cpp" -o "$work/device-pc" $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs headkit)
+start_sim device
+"$work/device-pc" "$port"
+stop_sim
+
+# 4. The example vision program, against the installed simulator.
 if [[ -n "$example" ]]; then
   cmake -S "$example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >"$work/example-configure.log"
   cmake --build "$work/example-build" >"$work/example-build.log"
-  "$prefix/bin/headkit-sim" >"$work/sim.out" 2>"$work/sim.err" &
-  sim=$!
-  trap 'kill "$sim" 2>/dev/null || true' EXIT
-  port=""
-  for _ in $(seq 100); do
-    port=$(sed -n 's/^port: //p' "$work/sim.out" | head -1)
-    [[ -n "$port" ]] && break
-    sleep 0.1
-  done
-  [[ -n "$port" ]] || { echo "headkit-sim printed no port"; cat "$work/sim.err"; exit 1; }
+  start_sim example
   "$work/example-build/vision_program" "$port"
+  stop_sim
 fi
 echo "consumer test passed"

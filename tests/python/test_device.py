@@ -1,5 +1,6 @@
-"""The device session from Python against headkit-sim: status, a saccade, refusal beyond a
-limit, pursuit with a recording as NumPy arrays."""
+"""The device session from Python against headkit-sim, in radians like the rest of the API:
+status, a saccade, what fixate_lab returns sent as it is, refusal beyond a limit, pursuit
+with a recording as NumPy arrays."""
 import numpy as np
 import pytest
 
@@ -18,21 +19,37 @@ def test_status_names_the_firmware_and_three_axes(head):
     assert st["board"] == "headkit-sim"
     assert [a["name"] for a in st["axes"]] == ["alt", "az_left", "az_right"]
     assert all(a["state"] == "disabled" for a in st["axes"])
-    assert head.limits_deg()[1] == pytest.approx((-40.0, 40.0))
+    assert head.limits_rad()[1] == pytest.approx(tuple(np.radians([-40.0, 40.0])))
 
 
 def test_a_saccade_settles_on_its_target(head):
     head.enable()
-    head.move_to([8.0, -6.0, 4.0])
-    done = head.wait_settled(0.05)
+    head.move_to(np.radians([8.0, -6.0, 4.0]))
+    done = head.wait_settled(np.radians(0.05))
     assert 10 < done["settle_ms"] < 80
-    assert [a["position_deg"] for a in done["axes"]] == pytest.approx([8.0, -6.0, 4.0], abs=0.05)
+    assert [a["position_rad"] for a in done["axes"]] == pytest.approx(np.radians([8.0, -6.0, 4.0]), abs=np.radians(0.05))
+
+
+def test_move_to_what_fixate_lab_returns_puts_the_point_on_both_image_centres(head):
+    # The trap this convention closes: were move_to in degrees, the head would turn 57 times
+    # too little and the points would land hundreds of pixels off.
+    head.enable()
+    robot = headkit.RobotConfig()
+    rng = np.random.default_rng(12)
+    for target in np.column_stack([rng.uniform(400, 900, 4), rng.uniform(900, 2500, 4), rng.uniform(700, 1200, 4)]):
+        head.move_to(robot.fixate_lab(target))
+        done = head.wait_settled()
+        reached = [a["position_rad"] for a in done["axes"]]
+        robot.move_head(*reached)  # where the encoders say the head is
+        for eye in ("left", "right"):
+            # 0.05 deg of settle tolerance is 0.9 px; the encoder's step 0.004 deg.
+            assert np.abs(robot.project(eye, target)[0] - 255).max() < 1.0, (eye, target)
 
 
 def test_a_target_beyond_a_limit_is_refused_before_it_is_sent(head):
     head.enable()
     with pytest.raises(headkit.InvalidArgument, match="az_left"):
-        head.move_to([0.0, 60.0, 0.0])
+        head.move_to(np.radians([0.0, 60.0, 0.0]))
     with pytest.raises(headkit.InvalidArgument, match="three values"):
         head.move_to([0.0, 1.0])
 
@@ -43,17 +60,30 @@ def test_pursuit_follows_a_ramp_and_the_recording_is_numpy(head):
     head.enable()
     head.start_recording()
     t0 = head.host_time_us() + 5000
-    speed = 20.0  # deg/s on az_right
+    speed = np.radians(20.0)  # rad/s on az_right
     while head.host_time_us() < t0 + 1e6:
         now = max(head.host_time_us(), t0)
         head.track([0.0, 0.0, speed * (now - t0) * 1e-6], [0.0, 0.0, speed], now)
         time.sleep(0.005)
     rec = head.stop_recording()
-    t, pos = rec["host_time_us"], rec["position_deg"]
+    t, pos = rec["host_time_us"], rec["position_rad"]
     assert pos.shape == (t.shape[0], 3) and t.shape[0] > 800
     late = (t > t0 + 0.3e6) & (t < t0 + 1e6)
     error = pos[late, 2] - speed * (t[late] - t0) * 1e-6
-    assert np.sqrt(np.mean(error ** 2)) < 0.05
+    assert np.sqrt(np.mean(error ** 2)) < np.radians(0.05)
+
+
+def test_look_returns_radians_and_centres_the_pixel(head):
+    head.enable()
+    head.move_to(np.radians([3.0, -4.0, 2.0]))
+    now = [a["position_rad"] for a in head.wait_settled()["axes"]]
+    target = head.look("left", 300.0, 200.0)
+    # The firmware's fixed-point answer against the library's, both radians.
+    want = headkit.centre_pixel("left", (now[0], now[1]), [300.0, 200.0])
+    assert (target[0], target[1]) == pytest.approx(want, abs=1e-3)
+    assert target[2] == pytest.approx(now[2], abs=1e-6)  # the other eye stays
+    done = head.wait_settled()
+    assert [a["position_rad"] for a in done["axes"]] == pytest.approx(list(target), abs=np.radians(0.05))
 
 
 def test_gaze_is_held_on_a_lab_point_while_the_arm_sways(head):
@@ -61,7 +91,7 @@ def test_gaze_is_held_on_a_lab_point_while_the_arm_sways(head):
     robot = headkit.RobotConfig()
     sway = headkit.SwayMotion(robot.flange_in_lab(), [1, 0.3, 0.5], 500.0, [0.6, 0, 0.8], np.radians(100.0), 1.0)
     flange, linear, angular = sway.at(0.25)  # mid-swing: at the centre, at the peaks
-    assert np.allclose(flange, robot.flange_in_lab(), atol=1e-9)
+    assert flange.is_approx(robot.flange_in_lab(), 1e-9)
     assert np.linalg.norm(linear) == pytest.approx(500.0)
     assert np.degrees(np.linalg.norm(angular)) == pytest.approx(100.0)
     held = head.hold_gaze([650.0, 1500.0, 975.0], sway, 1.0)
@@ -75,14 +105,14 @@ def test_gaze_is_held_on_a_lab_point_while_the_arm_sways(head):
 
 def test_an_estop_brings_the_head_to_rest_and_a_move_then_names_it(head):
     head.enable()
-    head.move_to([20.0, 20.0, -20.0])
+    head.move_to(np.radians([20.0, 20.0, -20.0]))
     head.estop()  # returns once every axis has decelerated to rest and is braked
     assert all(a["state"] == "estop" for a in head.status()["axes"])
     with pytest.raises(headkit.DeviceFault, match="e-stopped"):
         head.move_to([0.0, 0.0, 0.0])
     head.enable()
     head.move_to([0.0, 0.0, 0.0])
-    head.wait_settled(0.05)
+    head.wait_settled()
 
 
 def test_a_board_name_that_is_not_utf8_reaches_python_escaped():

@@ -14,20 +14,20 @@ def random_lab_points(n):
 
 
 def test_init_location_is_the_reports():
-    assert headkit.ValLocation.init().to_list() == pytest.approx([650, 190.13, 975, 90, -90, 0], abs=1e-9)
+    assert headkit.ValLocation.init().to_degrees() == pytest.approx([650, 190.13, 975, 90, -90, 0], abs=1e-9)
     robot = headkit.RobotConfig()
-    assert robot.location.to_list() == pytest.approx([650, 190.13, 975, 90, -90, 0], abs=1e-9)
-    m = robot.flange_in_lab()
+    assert robot.location.to_list() == pytest.approx([650, 190.13, 975, np.pi / 2, -np.pi / 2, 0], abs=1e-9)
+    m = robot.flange_in_lab().matrix
     assert m.shape == (4, 4)
     assert np.allclose(m[:3, :3] @ m[:3, :3].T, np.eye(3), atol=1e-12)
-    assert np.allclose(robot.lab_in_flange() @ m, np.eye(4), atol=1e-9)
+    assert np.allclose(robot.lab_in_flange().matrix @ m, np.eye(4), atol=1e-9)
 
 
 def test_val_locations_round_trip_through_their_matrices():
     for _ in range(2000):
         x, y, z = RNG.uniform(-1500, 1500, 3)
-        o, t = RNG.uniform(-179, 179, 2)
-        a = RNG.uniform(-89, 89)
+        o, t = RNG.uniform(-3.12, 3.12, 2)  # radians, inside (-pi, pi]
+        a = RNG.uniform(-1.55, 1.55)
         loc = headkit.ValLocation(x, y, z, o, a, t)
         back = headkit.ValLocation.of_matrix(loc.tool_in_lab())
         assert back.to_list() == pytest.approx(loc.to_list(), abs=1e-7)
@@ -80,7 +80,7 @@ def test_the_stereo_covariance_matches_the_spread_of_noisy_triangulations():
 def test_the_gaze_jacobian_holds_the_point_for_a_small_motion():
     robot = headkit.RobotConfig()
     target = np.array([700.0, 1500.0, 900.0])
-    flange = robot.flange_in_lab()
+    flange = robot.flange_in_lab().matrix
     g = headkit.gaze_jacobian(flange, target)
     assert g.shape == (3, 6)
     # Move FLANGE by a small twist and compare the change of the fixation angles.
