@@ -81,7 +81,7 @@ def test_look_returns_radians_and_centres_the_pixel(head):
     # The firmware's fixed-point answer against the library's, both radians.
     want = headkit.centre_pixel("left", (now[0], now[1]), [300.0, 200.0])
     assert (target[0], target[1]) == pytest.approx(want, abs=1e-3)
-    assert target[2] == pytest.approx(now[2], abs=1e-6)  # the other eye stays
+    assert target[2] == pytest.approx(now[2], abs=np.radians(0.01))  # the other eye stays (an encoder step or two)
     done = head.wait_settled()
     assert [a["position_rad"] for a in done["axes"]] == pytest.approx(list(target), abs=np.radians(0.05))
 

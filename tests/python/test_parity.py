@@ -49,6 +49,8 @@ def test_functions_that_take_a_pose_refuse_the_wrong_frames_by_name():
         headkit.gaze_jacobian(robot.lab_in_flange(), [700.0, 1500.0, 900.0])
     with pytest.raises(headkit.InvalidArgument, match=r"Pose\(FLANGE <- CamPosR\), not a Pose\(FLANGE <- CamPosL\)"):
         headkit.cam_pos_angles("right", headkit.cam_pos("left", 0.1, 0.2))
+    with pytest.raises(headkit.InvalidArgument, match=r"centre must be a Pose\(LAB <- FLANGE\) or a 4 x 4 matrix"):
+        headkit.SwayMotion("flange", [1, 0, 0], 1.0, [0, 0, 1], 1.0)
     # A plain 4 x 4 array is taken as the caller says.
     assert headkit.gaze_jacobian(robot.flange_in_lab().matrix, [700.0, 1500.0, 900.0]).shape == (3, 6)
 

@@ -18,7 +18,13 @@ RigidTransform transform_of(const py::object& pose_or_matrix, const char* to, co
     }
     return p.transform;
   }
-  return RigidTransform::from_matrix(matrix4_of(pose_or_matrix.cast<Array>(), what));
+  Array matrix;
+  try {
+    matrix = pose_or_matrix.cast<Array>();
+  } catch (const std::exception&) {  // not convertible: pybind11's cast_error, NumPy's ValueError
+    throw InvalidArgument(std::string(what) + " must be a Pose(" + to + " <- " + from + ") or a 4 x 4 matrix");
+  }
+  return RigidTransform::from_matrix(matrix4_of(matrix, what));
 }
 
 namespace {
