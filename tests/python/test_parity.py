@@ -165,6 +165,10 @@ def test_camera_and_head_config_carry_intrinsics_and_geometry_into_the_robot():
     assert head.camera("left").lens().shape == (4, 4)
     assert tuple(head.camera("left").phys_to_pixel()) == (255.0, 255.0)
     robot = headkit.RobotConfig(head)
+    # What the robot hands out is a copy: changing it cannot leave the cached frames stale.
+    robot.location.x_mm = 0.0
+    robot.head.geometry.neck_offset_mm = 0.0
+    assert robot.location.x_mm == 650.0 and robot.head.geometry.neck_offset_mm == -100.0
     target = np.array([700.0, 1500.0, 900.0])
     robot.fixate_lab(target)
     off = np.array([[750.0, 1500.0, 900.0]])

@@ -36,7 +36,8 @@ void bind_camera_and_head(py::module_& m) {
            py::arg("left") = Camera(), py::arg("right") = Camera())
       .def("move", [](HeadConfig& h, double alt, double az_l, double az_r) { h.move({alt, az_l, az_r}); },
            py::arg("alt_rad"), py::arg("az_left_rad"), py::arg("az_right_rad"), "Head_Move, radians")
-      .def_property_readonly("geometry", &HeadConfig::geometry)
+      // Copies: changing one must not change the cached frames behind the head's back.
+      .def_property_readonly("geometry", [](const HeadConfig& h) { return HeadGeometry(h.geometry()); })
       .def_property_readonly("angles", [](const HeadConfig& h) { return angles_tuple(h.angles()); },
                              "(alt, az_left, az_right), radians")
       .def("camera", [](HeadConfig& h, const std::string& eye) -> Camera& { return h.camera(eye_of(eye)); },
@@ -77,8 +78,11 @@ void bind_robot(py::module_& m) {
       .def("set_tool", &RobotConfig::set_tool, py::arg("relative_tool"),
            "Rob_Set_Tool: TOOL becomes this location w.r.t. T6 (ValLocation.flange_tool() for TOOL = FLANGE, "
            "ValLocation.null_tool() for VAL's default); the arm stays, so the TOOL location changes")
-      .def_property_readonly("location", &RobotConfig::location, "TOOL in LAB as a ValLocation")
-      .def_property_readonly("tool_location", &RobotConfig::tool_location, "the tool in force, w.r.t. T6")
+      // Copies, as HeadConfig.geometry: move_to and set_tool are the ways to change them.
+      .def_property_readonly("location", [](const RobotConfig& r) { return ValLocation(r.location()); },
+                             "TOOL in LAB as a ValLocation (a copy)")
+      .def_property_readonly("tool_location", [](const RobotConfig& r) { return ValLocation(r.tool_location()); },
+                             "the tool in force, w.r.t. T6 (a copy)")
       .def_property_readonly("head", py::overload_cast<>(&RobotConfig::head), py::return_value_policy::reference_internal)
       .def("move_head", [](RobotConfig& r, double alt, double az_l, double az_r) { r.move_head({alt, az_l, az_r}); },
            py::arg("alt_rad"), py::arg("az_left_rad"), py::arg("az_right_rad"), "head angles in radians")
