@@ -5,6 +5,8 @@ add_library(headkit_host
   src/camera.cpp
   src/device/clock_sync.cpp
   src/device/session.cpp
+  src/device/late_target_watch.cpp
+  src/device/stream_rate_governor.cpp
   src/device/gaze_hold.cpp
   src/device/head_client.cpp
   src/device/device_text.cpp

@@ -1,15 +1,23 @@
 // The host's device session against a firmware endpoint on the other end of a real
 // pseudo-terminal (the way headkit-sim and the QEMU image serve the protocol): handshake,
-// commands exactly once, refusals, telemetry, a mismatched schema, the device vanishing.
+// commands exactly once, refusals, telemetry, a mismatched schema, the device vanishing;
+// what a telemetry handler may call back (the session's threading contract); ports that
+// cannot be opened.
 #include <gtest/gtest.h>
 #include <poll.h>
 #include <pty.h>
 #include <unistd.h>
 
+#include <dirent.h>
+
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 #include "headkit/device/session.hpp"
@@ -204,7 +212,7 @@ TEST(SessionPty, TheDeviceDisappearingIsAClearErrorAndReconnectionNeedsItBack) {
   device->unplug();
   EXPECT_NE(command_until_lost(*session).find("device lost"), std::string::npos);
   EXPECT_FALSE(session->connected());
-  EXPECT_THROW(session->reconnect(), Error);  // the pty is gone
+  EXPECT_THROW(session->reconnect(), PortUnavailable);  // the pty is gone
 }
 
 TEST(SessionPty, ReconnectsWhenTheDeviceComesBackAtItsName) {
@@ -228,16 +236,169 @@ TEST(SessionPty, ReconnectsWhenTheDeviceComesBackAtItsName) {
   ::unlink(link.c_str());
 }
 
-TEST(Transport, PortsEnumerateAndAMissingPortIsAClearError) {
+// Waits up to `limit` for `done`; a handler stuck in a deadlock never gets there.
+template <class Done>
+bool within(std::chrono::milliseconds limit, Done done) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+// The handler once ran with the session's lock held: one calling mcu_time_at() (as every
+// streamer that stamps a target from a frame would) deadlocked the I/O thread.
+TEST(SessionThreads, ATelemetryHandlerMayCallWhatDoesNotWaitOnTheHead) {
+  PtyDevice device;
+  auto session = Session::open(device.path());
+  std::atomic<int> returned{0};
+  std::atomic<double> last_mcu_us{0};
+  Session* const s = session.get();
+  session->subscribe_telemetry(500, [&, s](const Telemetry&, double host_us) {
+    last_mcu_us = s->mcu_time_at(host_us);
+    (void)s->clock();
+    (void)s->fault_tally(FaultCode::target_late);
+    (void)s->telemetry_received();
+    (void)s->retransmissions();
+    (void)s->reported_fault_bits(0);
+    AxisTargets t;  // a setpoint in answer to a frame: a streamer's loop in its handler
+    s->send_setpoint(t);
+    ++returned;
+  });
+  if (!within(std::chrono::milliseconds(3000), [&] { return returned >= 50; })) {
+    // Deadlocked: the I/O thread cannot be joined, so the session is left to the process's end.
+    (void)session.release();
+    FAIL() << "the telemetry handler never returned from calling back into the session (" << returned << " did)";
+  }
+  session->subscribe_telemetry(0, nullptr);
+  EXPECT_GT(last_mcu_us.load(), 0.0);
+}
+
+TEST(SessionThreads, AHandlerCallingWhatWaitsOnTheHeadGetsAnErrorNotADeadlock) {
+  PtyDevice device;
+  auto session = Session::open(device.path());
+  std::mutex m;
+  std::vector<std::string> errors;
+  std::atomic<int> tried{0};
+  Session* const s = session.get();
+  session->subscribe_telemetry(500, [&, s](const Telemetry&, double) {
+    if (tried > 0) return;
+    ++tried;
+    const auto attempt = [&](auto call) {
+      try {
+        call();
+        std::lock_guard<std::mutex> lock(m);
+        errors.push_back("");
+      } catch (const Error& e) {
+        std::lock_guard<std::mutex> lock(m);
+        errors.push_back(e.what());
+      }
+    };
+    attempt([s] { s->command(Ping{}); });
+    attempt([s] { s->request_stats(); });
+    attempt([s] { s->subscribe_telemetry(0, nullptr); });
+    attempt([s] { s->reconnect(); });
+    ++tried;
+  });
+  if (!within(std::chrono::milliseconds(3000), [&] { return tried >= 2; })) {
+    (void)session.release();
+    FAIL() << "a handler calling command() deadlocked the session";
+  }
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_EQ(errors.size(), 4u);
+  for (const auto& e : errors) EXPECT_NE(e.find("telemetry handler"), std::string::npos) << "'" << e << "'";
+  EXPECT_NE(errors[0].find("ping"), std::string::npos) << errors[0];
+  // And the session carries on: the refusal changed nothing.
+  EXPECT_NO_THROW(session->command(Ping{}));
+}
+
+TEST(SessionThreads, OnceSubscribeReturnsTheHandlerItReplacedNeverRunsAgain) {
+  PtyDevice device;
+  auto session = Session::open(device.path());
+  for (int swap = 0; swap < 20; ++swap) {
+    std::atomic<bool> inside{false}, replaced{false};
+    std::atomic<int> calls_after{0}, calls{0};
+    session->subscribe_telemetry(1000, [&](const Telemetry&, double) {
+      inside = true;
+      if (replaced) ++calls_after;
+      ++calls;
+      std::this_thread::sleep_for(std::chrono::microseconds(300));  // widen the window
+      inside = false;
+    });
+    ASSERT_TRUE(within(std::chrono::milliseconds(2000), [&] { return calls > 0; }));
+    session->subscribe_telemetry(1000, [](const Telemetry&, double) {});
+    replaced = true;
+    EXPECT_FALSE(inside.load()) << "swap " << swap;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    EXPECT_EQ(calls_after.load(), 0) << "swap " << swap;
+  }
+  session->subscribe_telemetry(0, nullptr);
+}
+
+TEST(SessionThreads, AHandlerThatThrowsEndsTheSessionSayingSo) {
+  PtyDevice device;
+  auto session = Session::open(device.path());
+  session->subscribe_telemetry(500, [](const Telemetry&, double) { throw std::runtime_error("no room for frames"); });
+  ASSERT_TRUE(within(std::chrono::milliseconds(2000), [&] { return !session->connected(); }));
+  try {
+    session->command(Ping{});
+    FAIL() << "a session whose handler threw carried on";
+  } catch (const DeviceLost& e) {
+    EXPECT_NE(std::string(e.what()).find("no room for frames"), std::string::npos) << e.what();
+  }
+}
+
+int open_descriptors() {
+  int n = 0;
+  if (DIR* d = ::opendir("/proc/self/fd")) {
+    while (::readdir(d) != nullptr) ++n;
+    ::closedir(d);
+  }
+  return n;
+}
+
+TEST(Transport, PortsEnumerateAndAPortThatCannotBeOpenedIsPortUnavailable) {
   const auto ports = list_ports();  // none on a CI machine, perhaps: it must not fail
   for (const auto& p : ports) EXPECT_FALSE(p.name.empty());
+  // Not a bad argument (the name may be right, the head unplugged): a device error.
   try {
     open_serial_port("/dev/ttyNOSUCHPORT0");
     ADD_FAILURE() << "opened a port that does not exist";
-  } catch (const InvalidArgument& e) {
+  } catch (const PortUnavailable& e) {
+    EXPECT_EQ(e.port(), "/dev/ttyNOSUCHPORT0");
     EXPECT_NE(std::string(e.what()).find("/dev/ttyNOSUCHPORT0"), std::string::npos);
+    EXPECT_FALSE(e.os_reason().empty());
   }
-  EXPECT_THROW(open_tty("/dev/null"), InvalidArgument);  // not a terminal
+  try {
+    open_tty("/dev/null");
+    ADD_FAILURE() << "opened /dev/null as a terminal";
+  } catch (const PortUnavailable& e) {
+    EXPECT_EQ(e.os_error(), ENOTTY);
+    EXPECT_NE(std::string(e.what()).find("not a terminal"), std::string::npos) << e.what();
+  }
+  try {
+    Session::open("/dev/pts/no-such-pty");
+    ADD_FAILURE() << "opened a session on a pty that does not exist";
+  } catch (const PortUnavailable& e) {
+    EXPECT_EQ(e.os_error(), ENOENT);
+    EXPECT_NE(e.os_reason().find(std::strerror(ENOENT)), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(open_serial_port("/dev/ttyNOSUCHPORT0"), DeviceError);
+}
+
+TEST(Transport, ABaudRateWithNoSpeedIsInvalidAndLeavesNoDescriptorOpen) {
+  PtyDevice device;
+  const int before = open_descriptors();
+  for (int i = 0; i < 5; ++i) {
+    try {
+      open_tty(device.path(), 12345);
+      ADD_FAILURE() << "a baud rate termios has no speed for was taken";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("12345"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(open_descriptors(), before);  // each attempt once left the pty open behind it
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ add_executable(headkit_host_tests
   test_gaze_hold.cpp
   test_gaze_jacobian.cpp
   test_head_geometry.cpp
+  test_device_errors.cpp
   test_device_text.cpp
   test_protocol_endpoint.cpp
   test_protocol_framing.cpp
@@ -18,6 +19,7 @@ add_executable(headkit_host_tests
   test_rigid.cpp
   test_robot_state.cpp
   test_stereo.cpp
+  test_stream_rate_governor.cpp
   test_svg_plot.cpp
   test_trajectory.cpp
   test_val_location.cpp)

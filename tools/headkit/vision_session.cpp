@@ -95,18 +95,20 @@ VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSes
   for (bool feed_forward : {true, false}) {
     device::GazeHoldOptions hold;
     hold.stream_hz = options.stream_hz;
+    hold.min_stream_hz = options.min_stream_hz;
     hold.feed_forward = feed_forward;
     head.start_recording();
-    const double start_us = device::hold_gaze(head, geometry, held, motion, options.sway_seconds, hold);
+    const device::GazeHoldRun run = device::hold_gaze_run(head, geometry, held, motion, options.sway_seconds, hold);
     const auto samples = head.stop_recording();
     const device::GazeError e =
-        device::gaze_error(samples, geometry, Intrinsics(), held, motion, start_us, options.sway_seconds);
+        device::gaze_error(samples, geometry, Intrinsics(), held, motion, run.start_host_us, options.sway_seconds);
     if (e.left_px.empty()) throw device::DeviceTimeout("no telemetry arrived while the arm moved");
     std::vector<double> latency_ms;
     for (const auto& s : samples) latency_ms.push_back((s.received_host_us - s.host_time_us) * 1e-3);
     std::sort(latency_ms.begin(), latency_ms.end());
     report.holds.push_back({feed_forward, e.worst_left_px(), e.worst_right_px(), e.rms_left_px(), e.rms_right_px(),
-                            static_cast<int>(e.left_px.size()), latency_ms[latency_ms.size() / 2], latency_ms.back()});
+                            static_cast<int>(e.left_px.size()), latency_ms[latency_ms.size() / 2], latency_ms.back(),
+                            run.rate, run.late_refused});
   }
   // Where the sway ended, at rest: the head holds the point; triangulate it from there.
   const Pose<Lab, Flange> end = options.sway.at(options.sway_seconds).pose;

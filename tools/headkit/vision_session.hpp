@@ -30,6 +30,11 @@ struct GazeHoldFigure {
   // How long after its MCU stamp each telemetry frame reached the host (the link's
   // health: a figure taken over a link tens of ms behind is suspect), median and worst.
   double telemetry_latency_median_ms, telemetry_latency_worst_ms;
+  // The rate targets were streamed at (hold_gaze adapts it to what the link delivers):
+  // min, median and final. stream_rate.reduced: taken at times below the asked rate, so
+  // not the asked rate's figure; late_refused: targets the firmware refused as late.
+  device::StreamRateSummary stream_rate;
+  uint32_t late_refused;
 };
 
 struct VisionSessionOptions {
@@ -38,6 +43,7 @@ struct VisionSessionOptions {
   device::SwayMotion sway = default_sway();
   double sway_seconds = 2.0;
   double stream_hz = 100;
+  double min_stream_hz = 25;  // the least hold_gaze slows to while the link falls behind
   double detector_resolution_px = 1.0 / 16;  // pixels are reported rounded to this
 
   static std::vector<Eigen::Vector3d> default_targets();

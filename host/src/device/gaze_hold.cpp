@@ -44,23 +44,39 @@ FlangeState SwayMotion::at(double t_s) const {
   return state;
 }
 
-double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab>& target, const FlangeMotion& motion,
-                 double duration_s, const GazeHoldOptions& options) {
+GazeHoldRun hold_gaze_run(HeadClient& head, const HeadGeometry& geometry, const Point<Lab>& target,
+                          const FlangeMotion& motion, double duration_s, const GazeHoldOptions& options) {
   if (!(duration_s > 0) || !(options.stream_hz > 0) || options.stream_hz > 2000 || !(options.tail_s >= 0)) {
     throw InvalidArgument("hold_gaze: duration and tail must be positive and the stream rate in (0, 2000] Hz");
   }
+  if (options.adapt_rate && !(options.min_stream_hz > 0 && options.min_stream_hz <= options.stream_hz)) {
+    throw InvalidArgument("hold_gaze: min_stream_hz " + std::to_string(options.min_stream_hz) +
+                          " must be positive and at most stream_hz " + std::to_string(options.stream_hz));
+  }
+  StreamRateOptions rate_options;
+  rate_options.asked_hz = options.stream_hz;
+  rate_options.floor_hz = options.adapt_rate ? options.min_stream_hz : options.stream_hz;
+  StreamRateGovernor governor(rate_options);
+
   const auto aim_at = [&](double t_s) { return fixate(geometry, motion(t_s).pose.inverse() * target); };
   head.move_to(degrees_of(aim_at(0)));
   head.wait_settled(0.02);
 
   const LateTargetWatch late(head.session());
-  const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / options.stream_hz));
-  const double start_us = static_cast<double>(head.session().host_time_us()) + 20000.0;
+  head.take_telemetry_lateness_ms();  // from here on
+  uint32_t refused_seen = 0, refused_at_floor = 0;
+  GazeHoldRun run;
+  run.start_host_us = static_cast<double>(head.session().host_time_us()) + 20000.0;
   auto next = std::chrono::steady_clock::now();
   for (;;) {
     const double now_us = static_cast<double>(head.session().host_time_us());
-    const double t_s = std::clamp((now_us - start_us) * 1e-6, 0.0, duration_s);
-    if (now_us > start_us + (duration_s + options.tail_s) * 1e6) break;
+    const double t_s = std::clamp((now_us - run.start_host_us) * 1e-6, 0.0, duration_s);
+    if (now_us > run.start_host_us + (duration_s + options.tail_s) * 1e6) break;
+    const uint32_t refused = late.refused_so_far();
+    // Refusals while already at the least rate: slowing down cannot help those.
+    if (governor.at_floor()) refused_at_floor += refused - refused_seen;
+    const double rate_hz = governor.update(now_us * 1e-6, head.take_telemetry_lateness_ms(), refused - refused_seen);
+    refused_seen = refused;
     const FlangeState flange = motion(t_s);
     const HeadAngles angles = fixate(geometry, flange.pose.inverse() * target);
     AxisAngles_deg rates_dps{0, 0, 0};
@@ -72,11 +88,25 @@ double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab
     // after it, at rest, now): the firmware extrapolates from there along the rates, so
     // the link's latency and jitter drop out.
     head.track(degrees_of(angles), rates_dps, now_us);
-    next += period;
+    next += std::chrono::microseconds(static_cast<int64_t>(1e6 / rate_hz));
+    // Behind schedule (a slow motion(), a descheduled host): start again from now rather
+    // than send a burst to catch up, which is what a struggling link needs least.
+    next = std::max(next, std::chrono::steady_clock::now());
     std::this_thread::sleep_until(next);
   }
-  late.check("hold_gaze");
-  return start_us;
+  run.rate = governor.summary();
+  // The refusals still on the way arrive before this round trip's answer.
+  head.session().command(protocol::Ping{});
+  run.late_refused = late.refused_so_far();
+  if (governor.at_floor()) refused_at_floor += run.late_refused - refused_seen;
+  const bool too_many = run.late_refused * 10 > static_cast<uint32_t>(run.rate.targets);
+  if (refused_at_floor > 0 || too_many) late.check("hold_gaze");
+  return run;
+}
+
+double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab>& target, const FlangeMotion& motion,
+                 double duration_s, const GazeHoldOptions& options) {
+  return hold_gaze_run(head, geometry, target, motion, duration_s, options).start_host_us;
 }
 
 EyeOffsets off_centre_px(const HeadGeometry& geometry, const Intrinsics& camera, const Pose<Lab, Flange>& flange,

@@ -44,6 +44,8 @@ HeadClient::HeadClient(std::unique_ptr<Session> session, uint16_t telemetry_hz)
     std::lock_guard<std::mutex> lock(mutex_);
     latest_ = {host_time_us, received, t};
     ++received_;
+    const double lateness_us = received - host_time_us;
+    if (!(lateness_us <= worst_lateness_us_)) worst_lateness_us_ = lateness_us;  // also when NaN (none yet)
     if (recording_) recorded_.push_back(latest_);
     fresh_.notify_all();
   });
@@ -103,7 +105,29 @@ std::string states_and_faults(const HeadStatus& st) {
   return m.str();
 }
 
+// Codes that refuse one target rather than stop an axis: not an axis's fault.
+bool event_only(FaultCode c) { return c == FaultCode::target_rejected || c == FaultCode::target_late; }
+
 }  // namespace
+
+DeviceFault HeadClient::fault(const std::string& what, const HeadStatus& st) const {
+  std::array<AxisFault, kAxes> axes;
+  std::vector<FaultCode> head_codes;
+  for (int a = 0; a <= kAxes; ++a) {
+    const uint16_t reported = session_->reported_fault_bits(a);
+    for (int c = 0; c < kFaultCodeCount; ++c) {
+      const auto code = static_cast<FaultCode>(c);
+      if (event_only(code)) continue;
+      if (a < kAxes && (reported & fault_bit(code))) axes[a].codes.push_back(code);
+      // The head's flags: what telemetry shows set, and what a report named no axis for.
+      const bool flagged = std::find(st.faults.begin(), st.faults.end(), fault_name(static_cast<uint8_t>(c))) !=
+                           st.faults.end();
+      if (a == kAxes && (flagged || (reported & fault_bit(code)))) head_codes.push_back(code);
+    }
+    if (a < kAxes) axes[a].state = st.axes[a].state;
+  }
+  return DeviceFault(what + " (" + states_and_faults(st) + ")", axes, head_codes);
+}
 
 HeadStatus HeadClient::wait_for_state(uint8_t axis_mask, std::vector<AxisState> states,
                                       std::chrono::milliseconds timeout, const std::string& what) {
@@ -117,9 +141,7 @@ HeadStatus HeadClient::wait_for_state(uint8_t axis_mask, std::vector<AxisState> 
     }
     if (reached) return st;
     if (std::chrono::steady_clock::now() >= deadline) {
-      throw DeviceFault(what + ": the head did not get there within " + std::to_string(timeout.count()) + " ms (" +
-                            states_and_faults(st) + ")",
-                        st.faults);
+      throw fault(what + ": the head did not get there within " + std::to_string(timeout.count()) + " ms", st);
     }
   }
 }
@@ -175,14 +197,13 @@ void HeadClient::move_to(const AxisAngles_deg& target) {
       const HeadStatus st = status_of(latest_);
       for (const auto& a : st.axes) {
         if (a.state == AxisState::fault || a.state == AxisState::estop) {
-          throw DeviceFault("the head is " + std::string(a.state == AxisState::estop ? "e-stopped" : "faulted") + " (" +
-                                states_and_faults(st) + "): enable clears it; nothing was sent",
-                            st.faults);
+          throw fault("the head is " + std::string(a.state == AxisState::estop ? "e-stopped" : "faulted") +
+                          ", which enable clears; nothing was sent",
+                      st);
         }
       }
     }
   }
-  // Outside our lock: the session's lock is taken before ours (its telemetry handler).
   const uint32_t rejected = session_->fault_tally(FaultCode::target_rejected).count;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -217,11 +238,10 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
     for (int a = 0; a < kHeadAxes; ++a) {
       const auto state = static_cast<AxisState>(s.telemetry.state[a]);
       if (state == AxisState::fault || state == AxisState::estop) {
-        const HeadStatus st = status_of(s);
-        throw DeviceFault("the head faulted during the move (" + states_and_faults(st) + ")", st.faults);
+        throw fault("the head faulted during the move", status_of(s));
       }
       if (state == AxisState::disabled) {
-        throw Error(std::string(kAxisNames[a]) + " is disabled: enable the head before moving it");
+        throw fault(std::string(kAxisNames[a]) + " is disabled: enable the head before moving it", status_of(s));
       }
       inside = inside && std::fabs(deg_of_steps(s.telemetry.position[a]) - target_deg_[a]) <= tolerance_deg;
       holding = holding && state == AxisState::holding;
@@ -285,6 +305,13 @@ void HeadClient::track(const AxisAngles_deg& position, const AxisAngles_deg& vel
   t.apply_at_us = static_cast<uint32_t>(static_cast<int64_t>(std::llround(session_->mcu_time_at(at_host_us)))) &
                   0xFFFFFFu;
   session_->send_setpoint(t);
+}
+
+double HeadClient::take_telemetry_lateness_ms() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double worst_ms = worst_lateness_us_ / 1000.0;
+  worst_lateness_us_ = NAN;
+  return worst_ms;
 }
 
 void HeadClient::start_recording() {

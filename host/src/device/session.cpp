@@ -78,6 +78,8 @@ void Session::start(std::unique_ptr<Transport> transport) {
     identified_ = schema_reported_ = false;
     set_error("");
     telemetry_loss_ = LossCounter();
+    to_deliver_.clear();
+    for (auto& bits : reported_fault_bits_) bits = 0;
   }
   lost_ = false;
   running_ = true;
@@ -87,9 +89,18 @@ void Session::start(std::unique_ptr<Transport> transport) {
 void Session::stop() {
   running_ = false;
   if (io_.joinable()) io_.join();
+  io_id_ = std::thread::id();  // a joined thread's id may be reused by another
+}
+
+void Session::refuse_on_io_thread(const char* what) const {
+  if (std::this_thread::get_id() != io_id_.load()) return;
+  throw Error(std::string(what) + " was called from the telemetry handler, on the session's I/O thread: it would "
+              "wait for an answer only that thread can read. Call it from another thread (the handler may call "
+              "what does not wait on the head: mcu_time_at(), fault_tally(), send_setpoint(), ...)");
 }
 
 void Session::reconnect() {
+  refuse_on_io_thread("reconnect()");
   stop();
   start(open_port(reopen_name_, options_.baud));
   handshake();
@@ -158,6 +169,18 @@ void Session::enable(uint8_t axis_mask) {
   Enable e;
   e.axis_mask = axis_mask;
   command(e);
+  // Enabling clears the axes' faults: what was reported of them before is history.
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (int a = 0; a < kAxes; ++a) {
+    if (axis_mask & (1u << a)) reported_fault_bits_[a] = 0;
+  }
+  reported_fault_bits_[kAxes] = 0;
+}
+
+uint16_t Session::reported_fault_bits(int axis) const {
+  if (axis < 0 || axis > kAxes) throw InvalidArgument("reported_fault_bits: no axis " + std::to_string(axis));
+  std::lock_guard<std::mutex> lock(mutex_);
+  return reported_fault_bits_[axis];
 }
 
 void Session::throw_if_lost() const {
@@ -179,6 +202,7 @@ void Session::send_frame(uint8_t id, uint16_t sequence, uint8_t flags, const uin
 }
 
 void Session::run_command(uint8_t id, const char* name, const uint8_t* payload, std::size_t size, bool sync) {
+  refuse_on_io_thread(name);
   std::unique_lock<std::mutex> lock(mutex_);
   const auto deadline = Clock::now() + options_.command_timeout;
   if (!changed_.wait_until(lock, deadline, [&] { return lost_ || sender_->can_queue(); })) {
@@ -286,6 +310,7 @@ bool Session::service_sender() {
 }
 
 void Session::io_loop() {
+  io_id_ = std::this_thread::get_id();
   uint8_t buffer[512];
   while (running_) {
     std::size_t n = 0;
@@ -296,21 +321,46 @@ void Session::io_loop() {
       mark_lost(e);
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (decoder_.push(buffer[i])) on_frame(decoder_.header(), decoder_.payload(), decoder_.payload_size());
-      FrameHeader foreign;
-      if (decoder_.take_foreign_frame(foreign)) foreign_version_ = foreign.version;
+    // Decoding under mutex_, then the handler without it (it may call back into the
+    // session); delivery_mutex_ across both, so no subscribe_telemetry() swaps the handler
+    // between a frame's decoding and its delivery.
+    std::lock_guard<std::mutex> delivering(delivery_mutex_);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (decoder_.push(buffer[i])) on_frame(decoder_.header(), decoder_.payload(), decoder_.payload_size());
+        FrameHeader foreign;
+        if (decoder_.take_foreign_frame(foreign)) foreign_version_ = foreign.version;
+      }
+      deliveries_.swap(to_deliver_);
+      to_deliver_.clear();
+      delivering_ = telemetry_handler_;
+      if (lost_) return;  // taken over while reading
+      const int64_t now = now_us();
+      if (options_.keepalive.count() > 0 && identified_ && keepalive_sequence_ < 0 && pending_.empty() &&
+          sender_->can_queue() && now - last_queued_us_ >= options_.keepalive.count() * 1000) {
+        keepalive_sequence_ = sender_->queue(Ping::kId, nullptr, 0, false);
+        last_queued_us_ = now;
+      }
+      if (!service_sender()) return;
     }
-    if (lost_) return;  // taken over while reading
-    const int64_t now = now_us();
-    if (options_.keepalive.count() > 0 && identified_ && keepalive_sequence_ < 0 && pending_.empty() &&
-        sender_->can_queue() && now - last_queued_us_ >= options_.keepalive.count() * 1000) {
-      keepalive_sequence_ = sender_->queue(Ping::kId, nullptr, 0, false);
-      last_queued_us_ = now;
-    }
-    if (!service_sender()) return;
+    deliver_telemetry();
+    if (lost_) return;  // the handler threw
   }
+}
+
+void Session::deliver_telemetry() {
+  if (!delivering_) return;
+  try {
+    for (const Delivery& d : deliveries_) (*delivering_)(d.telemetry, d.host_time_us);
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mark_lost(DeviceLost(std::string("the telemetry handler threw (") + e.what() + "); the session stopped"));
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mark_lost(DeviceLost("the telemetry handler threw a non-standard exception; the session stopped"));
+  }
+  deliveries_.clear();
 }
 
 void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t size) {
@@ -360,7 +410,7 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
       telemetry_loss_.seen(h.sequence);
       if (telemetry_handler_) {
         const double host_time = clock_.ready() ? clock_.host_time_of_stamp(h.time_us, now) : static_cast<double>(now);
-        telemetry_handler_(t, host_time);
+        to_deliver_.push_back({t, host_time});
       }
       return;
     }
@@ -375,6 +425,7 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
       if (r.code < kFaultCodeCount) {
         ++fault_tallies_[r.code].count;
         fault_tallies_[r.code].last_detail = r.detail;
+        if (r.axis <= kAxes) reported_fault_bits_[r.axis] |= static_cast<uint16_t>(1u << r.code);
       }
       return;
     }
@@ -384,20 +435,24 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
 }
 
 void Session::subscribe_telemetry(uint16_t rate_hz, TelemetryHandler handler) {
+  refuse_on_io_thread("subscribe_telemetry()");  // before delivery_mutex_, which that thread holds
   TelemetryRequest r;
   r.rate_hz = rate_hz;
+  auto next = handler ? std::make_shared<const TelemetryHandler>(std::move(handler)) : nullptr;
+  const auto swap_in = [&] {
+    // Waits out a delivery in progress: the old handler is not running once this returns.
+    std::lock_guard<std::mutex> delivering(delivery_mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
+    telemetry_handler_ = std::move(next);
+  };
   if (rate_hz == 0) {
     // Stop first, then let go of the handler: every frame sent before the firmware
     // stopped arrives before its ack, so each still reaches the handler it was sent for.
     command(r);
-    std::lock_guard<std::mutex> lock(mutex_);
-    telemetry_handler_ = std::move(handler);
+    swap_in();
     return;
   }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    telemetry_handler_ = std::move(handler);
-  }
+  swap_in();
   command(r);
 }
 
@@ -418,19 +473,6 @@ Session::FaultTally Session::fault_tally(FaultCode code) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto c = static_cast<uint8_t>(code);
   return c < kFaultCodeCount ? fault_tallies_[c] : FaultTally{};
-}
-
-LateTargetWatch::LateTargetWatch(Session& session)
-    : session_(session), late_before_(session.fault_tally(FaultCode::target_late).count) {}
-
-void LateTargetWatch::check(const std::string& what) const {
-  session_.command(Ping{});
-  const Session::FaultTally late = session_.fault_tally(FaultCode::target_late);
-  if (late.count == late_before_) return;
-  throw LinkBehind(what + ": the link to the head ran " + std::to_string(late.last_detail / 1000) +
-                   " ms behind: the firmware refused " + std::to_string(late.count - late_before_) +
-                   " streamed targets as too late to follow, so nothing was measured (lower the stream "
-                   "rate or the host's load)");
 }
 
 uint32_t Session::telemetry_received() const {

@@ -13,18 +13,23 @@ std::string last_error() {
   return s;
 }
 
+// The OS's error number behind a failure (libserialport has one only for SP_ERR_FAIL).
+int os_error_of(sp_return r) { return r == SP_ERR_FAIL ? sp_last_error_code() : 0; }
+
 std::string text(const char* s) { return s != nullptr ? s : ""; }
 
 class SerialPortTransport : public Transport {
  public:
   SerialPortTransport(const std::string& name, int baud, FlowControl flow) : name_(name) {
-    if (sp_get_port_by_name(name.c_str(), &port_) != SP_OK) {
-      throw InvalidArgument("no serial port " + name + ": " + last_error());
+    if (const sp_return r = sp_get_port_by_name(name.c_str(), &port_); r != SP_OK) {
+      const int code = os_error_of(r);
+      throw PortUnavailable(name, "no such serial port (" + last_error() + ")", code);
     }
-    if (sp_open(port_, SP_MODE_READ_WRITE) != SP_OK) {
+    if (const sp_return r = sp_open(port_, SP_MODE_READ_WRITE); r != SP_OK) {
+      const int code = os_error_of(r);
       const std::string e = last_error();
       sp_free_port(port_);
-      throw InvalidArgument("cannot open " + name + ": " + e);
+      throw PortUnavailable(name, e, code);
     }
     const sp_flowcontrol f = flow == FlowControl::rts_cts    ? SP_FLOWCONTROL_RTSCTS
                              : flow == FlowControl::xon_xoff ? SP_FLOWCONTROL_XONXOFF
@@ -32,10 +37,11 @@ class SerialPortTransport : public Transport {
     if (sp_set_baudrate(port_, baud) != SP_OK || sp_set_bits(port_, 8) != SP_OK ||
         sp_set_parity(port_, SP_PARITY_NONE) != SP_OK || sp_set_stopbits(port_, 1) != SP_OK ||
         sp_set_flowcontrol(port_, f) != SP_OK) {
+      const int code = sp_last_error_code();  // the failing call's errno, if it had one
       const std::string e = last_error();
       sp_close(port_);
       sp_free_port(port_);
-      throw InvalidArgument("cannot configure " + name + " for " + std::to_string(baud) + " baud: " + e);
+      throw PortUnavailable(name, "cannot configure it for " + std::to_string(baud) + " baud: " + e, code);
     }
   }
   ~SerialPortTransport() override {

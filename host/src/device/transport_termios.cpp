@@ -29,19 +29,22 @@ speed_t speed_of(int baud) {
 class TtyTransport : public Transport {
  public:
   TtyTransport(const std::string& path, int baud) : name_(path) {
+    const speed_t s = speed_of(baud);  // before opening: a bad rate leaves no descriptor behind
     fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ < 0) throw InvalidArgument("cannot open " + path + ": " + std::strerror(errno));
+    if (fd_ < 0) {
+      const int e = errno;
+      throw PortUnavailable(path, std::strerror(e), e);
+    }
     termios t{};
     if (::tcgetattr(fd_, &t) != 0) {
       const int e = errno;
       ::close(fd_);
-      throw InvalidArgument(path + " is not a terminal: " + std::strerror(e));
+      throw PortUnavailable(path, std::string("not a terminal (") + std::strerror(e) + ")", e);
     }
     ::cfmakeraw(&t);
     t.c_cflag |= CLOCAL | CREAD;
     t.c_cc[VMIN] = 0;
     t.c_cc[VTIME] = 0;
-    const speed_t s = speed_of(baud);
     ::cfsetispeed(&t, s);
     ::cfsetospeed(&t, s);
     ::tcsetattr(fd_, TCSANOW, &t);

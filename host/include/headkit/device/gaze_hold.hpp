@@ -13,6 +13,7 @@
 
 #include "headkit/camera.hpp"
 #include "headkit/device/head_client.hpp"
+#include "headkit/device/stream_rate_governor.hpp"
 #include "headkit/gaze_jacobian.hpp"
 #include "headkit/head_geometry.hpp"
 
@@ -49,12 +50,31 @@ struct GazeHoldOptions {
   double stream_hz = 100;
   bool feed_forward = true;   // stream the gaze-Jacobian rates, else positions only
   double tail_s = 0.2;        // keep streaming the final target this long after the motion
+  // Stream more slowly while the link falls behind (StreamRateGovernor), down to
+  // min_stream_hz, rather than queue targets until the firmware refuses them as late.
+  // Off: always stream_hz.
+  bool adapt_rate = true;
+  double min_stream_hz = 25;
+};
+
+// What a hold streamed.
+struct GazeHoldRun {
+  double start_host_us = 0;  // host time of t = 0
+  StreamRateSummary rate;    // the stream rate used (rate.reduced: below stream_hz at times)
+  uint32_t late_refused = 0;  // targets the firmware refused as late, and tolerated (see hold_gaze_run)
 };
 
 // Saccades to the point from where the motion starts, waits for it to settle, then
-// streams targets while FLANGE follows `motion` for duration_s. Returns the host time
-// (us) of t = 0. Throws Unreachable if the point leaves the head's reach, InvalidArgument
-// if an angle would pass a soft limit (nothing past it is sent).
+// streams targets while FLANGE follows `motion` for duration_s, at a rate adapted to
+// what the link delivers (GazeHoldOptions::adapt_rate). Throws Unreachable if the point
+// leaves the head's reach, InvalidArgument if an angle would pass a soft limit (nothing
+// past it is sent), LinkBehind if the firmware refused targets as late and adapting
+// could not help: any refused while already at the least rate (or without adapting), or
+// more than a tenth of all sent. (The few refused while the rate was being cut leave
+// the firmware following the target before along its rates: counted in late_refused.)
+GazeHoldRun hold_gaze_run(HeadClient& head, const HeadGeometry& geometry, const Point<Lab>& target,
+                          const FlangeMotion& motion, double duration_s, const GazeHoldOptions& options = {});
+// hold_gaze_run's start_host_us alone (the host time, us, of t = 0).
 double hold_gaze(HeadClient& head, const HeadGeometry& geometry, const Point<Lab>& target, const FlangeMotion& motion,
                  double duration_s, const GazeHoldOptions& options = {});
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -13,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "headkit/device/errors.hpp"
+#include "headkit/device/late_target_watch.hpp"
 #include "headkit/device/session.hpp"
 #include "headkit/head_geometry.hpp"
 #include "headkit/shared/eye.hpp"
@@ -37,17 +40,6 @@ struct HeadStatus {
   std::array<AxisStatus, kHeadAxes> axes;
   std::vector<std::string> faults;  // names of the fault flags set
   double host_time_us = 0;          // of the telemetry frame it came from
-};
-
-// The head is faulted or e-stopped (or faulted while asked to do something): what() names
-// the axes' states and the fault flags.
-class DeviceFault : public Error {
- public:
-  DeviceFault(const std::string& what, std::vector<std::string> faults) : Error(what), faults_(std::move(faults)) {}
-  const std::vector<std::string>& faults() const { return faults_; }
-
- private:
-  std::vector<std::string> faults_;
 };
 
 struct TelemetrySample {
@@ -113,7 +105,8 @@ class HeadClient {
   HeadStatus wait_for_state(uint8_t axis_mask, std::vector<protocol::AxisState> states,
                             std::chrono::milliseconds timeout, const std::string& what);
   // Waits until every axis holds within tolerance of the last move's target; throws
-  // DeviceTimeout (naming the axes still off) or Error on a fault.
+  // DeviceTimeout (naming the axes still off), or DeviceFault (each axis's state and fault
+  // codes) when an axis faults, is e-stopped or is disabled.
   MoveResult wait_settled(double tolerance_deg = 0.05, std::chrono::milliseconds timeout = std::chrono::seconds(3));
   // Centres pixel (x_hat, y_hat) in one eye: the firmware turns it into angles with the
   // shared fixed-point code (fixation_target). wait_settled() then waits for the angles
@@ -121,6 +114,11 @@ class HeadClient {
   AxisAngles_deg look(Eye eye, double x_px, double y_px);
   // A pursuit target: where the axes are at host time `at_host_us` and how fast they move.
   void track(const AxisAngles_deg& position, const AxisAngles_deg& velocity_dps, double at_host_us);
+
+  // The worst lateness (ms) of the telemetry frames received since the last call: when
+  // each reached the host after its MCU stamp (on the host clock). NaN if none arrived.
+  // For a streamer watching whether the link keeps up (StreamRateGovernor).
+  double take_telemetry_lateness_ms();
 
   // Records every telemetry frame until stop_recording().
   void start_recording();
@@ -130,6 +128,9 @@ class HeadClient {
   void check_target(const AxisAngles_deg& target) const;
   void remember_target(const AxisAngles_deg& target);
   HeadStatus status_of(const TelemetrySample& s) const;
+  // A DeviceFault for this status: `what`, each axis's state and the faults the firmware
+  // reported for it, the head's fault flags.
+  DeviceFault fault(const std::string& what, const HeadStatus& st) const;
 
   std::unique_ptr<Session> session_;
   mutable std::mutex mutex_;
@@ -142,6 +143,7 @@ class HeadClient {
   AxisAngles_deg target_deg_{};
   uint32_t rejected_seen_ = 0;  // target_rejected reports already accounted for
   double target_sent_host_us_ = 0;
+  double worst_lateness_us_ = NAN;  // since take_telemetry_lateness_ms()
 };
 
 }  // namespace headkit::device

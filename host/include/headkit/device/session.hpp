@@ -3,6 +3,14 @@
 // retransmission, timeouts: protocol/reliability.hpp), fire-and-forget setpoints, a
 // telemetry subscription, and a clear DeviceLost when the device goes away, after which
 // reconnect() reopens the port and handshakes again. One I/O thread per session.
+//
+// Threads: every public member may be called from any thread. The I/O thread decodes
+// what arrives and runs the telemetry handler, never with the session's lock held, so a
+// handler may call what does not wait on the head: mcu_time_at(), host_time_us(),
+// clock(), fault_tally(), telemetry_received()/lost(), send_setpoint(), connected(),
+// last_error(), retransmissions(). What waits for the head's answer (command(), enable(),
+// subscribe_telemetry(), request_stats(), reconnect()) needs the I/O thread free to read
+// that answer: called from a handler it throws Error at once instead of deadlocking.
 #pragma once
 
 #include <atomic>
@@ -17,6 +25,7 @@
 #include <vector>
 
 #include "headkit/device/clock_sync.hpp"
+#include "headkit/device/errors.hpp"
 #include "headkit/device/transport.hpp"
 #include "headkit/protocol/frame.hpp"
 #include "headkit/protocol/head_state.hpp"
@@ -24,58 +33,6 @@
 #include "headkit/protocol/reliability.hpp"
 
 namespace headkit::device {
-
-// The firmware refused a command; reason() says why.
-class CommandRefused : public Error {
- public:
-  CommandRefused(const std::string& what, protocol::NakReason reason) : Error(what), reason_(reason) {}
-  protocol::NakReason reason() const { return reason_; }
-
- private:
-  protocol::NakReason reason_;
-};
-
-// No answer within the timeout, retransmissions included.
-class DeviceTimeout : public Error {
- public:
-  using Error::Error;
-};
-
-// The link ran so far behind that the firmware refused streamed targets as too late to
-// follow (FaultCode::target_late): what was measured over it says nothing of the head.
-class LinkBehind : public Error {
- public:
-  using Error::Error;
-};
-
-// The head answered a command as if it were another (its ack or nak names another
-// message): not firmware this host can trust to have done what was asked.
-class ProtocolError : public Error {
- public:
-  using Error::Error;
-};
-
-// Another host started its own session with the head (another nonce) after this one:
-// nothing this session sends is its own any more. reconnect() takes the head back.
-class SessionTakenOver : public DeviceLost {
- public:
-  using DeviceLost::DeviceLost;
-};
-
-class Session;
-// Watches a stretch of streaming for targets the firmware refused as late. Made before the
-// stream; check() after it waits a round trip (a ping: refusals still on the way arrive
-// before its ack) and throws LinkBehind, naming `what` and how far behind the link ran,
-// if any were refused since.
-class LateTargetWatch {
- public:
-  explicit LateTargetWatch(Session& session);
-  void check(const std::string& what) const;
-
- private:
-  Session& session_;
-  uint32_t late_before_;
-};
 
 const char* nak_reason_name(protocol::NakReason reason);
 
@@ -94,8 +51,8 @@ class Session {
   using Clock = std::chrono::steady_clock;
   using TelemetryHandler = std::function<void(const protocol::Telemetry&, double host_time_us)>;
 
-  // Opens the port (open_port) and handshakes. Throws DeviceTimeout, DeviceLost or
-  // InvalidArgument (the port cannot be opened).
+  // Opens the port (open_port) and handshakes. Throws PortUnavailable (the port cannot
+  // be opened), DeviceTimeout, DeviceLost or ProtocolError.
   static std::unique_ptr<Session> open(const std::string& port, const SessionOptions& options = {});
   Session(std::unique_ptr<Transport> transport, const SessionOptions& options, std::string reopen_name = "");
   ~Session();
@@ -125,7 +82,13 @@ class Session {
     send_frame(M::kId, setpoint_sequence_++, 0, payload, protocol::encode_payload(message, payload));
   }
 
-  // Starts (rate_hz > 0) or stops the telemetry stream; the handler runs on the I/O thread.
+  // Starts (rate_hz > 0) or stops the telemetry stream. The handler runs on the I/O
+  // thread, one frame at a time in arrival order, without the session's lock (see the
+  // top of this file for what it may call); it should return quickly, as frames wait for
+  // it. Once this returns, the handler it replaced is not running and is never called
+  // again; stopping (rate 0) still hands it every frame sent before the firmware
+  // stopped. A handler that throws ends the session: the next call throws DeviceLost
+  // naming what it threw.
   void subscribe_telemetry(uint16_t rate_hz, TelemetryHandler handler);
   uint32_t telemetry_received() const;
   uint32_t telemetry_lost() const;
@@ -157,6 +120,10 @@ class Session {
 
   // After DeviceLost: reopen the same port by name and handshake again.
   void reconnect();
+
+  // The fault codes the firmware reported (FaultReport) naming `axis` since the last
+  // enable, one bit per FaultCode (fault_bit); axis kAxes: those naming no axis.
+  uint16_t reported_fault_bits(int axis) const;
 
  private:
   using Sender = protocol::CommandSender<8>;
@@ -193,10 +160,29 @@ class Session {
   std::unique_ptr<Transport> transport_;
   std::thread io_;
   std::atomic<bool> running_{false}, lost_{false};
+  std::atomic<std::thread::id> io_id_{};  // the I/O thread's, while it runs
 
   mutable std::mutex error_mutex_;  // error_ alone, locked innermost (send_frame runs with or without mutex_)
   std::string error_;
   void set_error(const std::string& text);
+  // Throws Error naming `what` when called on the I/O thread (a telemetry handler), which
+  // alone reads the answer it would wait for.
+  void refuse_on_io_thread(const char* what) const;
+  // On the I/O thread, without mutex_: hands the frames decoded since the last call to
+  // the telemetry handler.
+  void deliver_telemetry();
+
+  // Held by the I/O thread while it delivers telemetry and by subscribe_telemetry() while
+  // it swaps the handler (taken before mutex_, never while holding it): a replaced
+  // handler is never called after the swap.
+  std::mutex delivery_mutex_;
+  std::shared_ptr<const TelemetryHandler> delivering_;  // the handler of the frames below
+  struct Delivery {
+    protocol::Telemetry telemetry;
+    double host_time_us;
+  };
+  std::vector<Delivery> deliveries_;  // I/O thread only: taken from to_deliver_ under mutex_
+
   mutable std::mutex mutex_;  // everything below
   std::condition_variable changed_;
   std::mutex write_mutex_;
@@ -214,7 +200,9 @@ class Session {
   protocol::Stats stats_;
   std::vector<protocol::FaultReport> fault_reports_;
   FaultTally fault_tallies_[protocol::kFaultCodeCount];
-  TelemetryHandler telemetry_handler_;
+  std::shared_ptr<const TelemetryHandler> telemetry_handler_;
+  std::vector<Delivery> to_deliver_;  // decoded, not yet handed to telemetry_handler_
+  uint16_t reported_fault_bits_[protocol::kAxes + 1] = {};
   std::atomic<uint16_t> setpoint_sequence_{0};
   uint32_t session_nonce_ = 0;
   bool seen_own_session_ = false;  // an answer with this session's nonce arrived

@@ -10,15 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "headkit/error.hpp"
+#include "headkit/device/errors.hpp"
 
 namespace headkit::device {
-
-// The device went away (unplugged, the simulator exited) or the port failed.
-class DeviceLost : public Error {
- public:
-  using Error::Error;
-};
 
 class Transport {
  public:
@@ -43,12 +37,14 @@ enum class FlowControl { none, rts_cts, xon_xoff };
 // The serial ports libserialport sees (ptys are not among them).
 std::vector<PortInfo> list_ports();
 
-// A real serial port through libserialport. Throws InvalidArgument naming the port and
+// A real serial port through libserialport. Throws PortUnavailable naming the port and
 // libserialport's reason when it cannot be opened or configured.
 std::unique_ptr<Transport> open_serial_port(const std::string& name, int baud = 921600,
                                             FlowControl flow = FlowControl::none);
 
-// A tty through termios: for pseudo-terminals (/dev/pts/N), or any tty.
+// A tty through termios: for pseudo-terminals (/dev/pts/N), or any tty. Throws
+// PortUnavailable (with the OS's reason and errno) when it cannot be opened or is not a
+// terminal; InvalidArgument for a baud rate termios has no speed for.
 std::unique_ptr<Transport> open_tty(const std::string& path, int baud = 921600);
 
 // /dev/pts/* (and anything libserialport does not list) through termios, the rest

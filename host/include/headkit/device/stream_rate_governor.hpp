@@ -1,0 +1,73 @@
+// How fast to stream pursuit targets over a link that may not keep up. A busy host (or a
+// QEMU head starved of CPU) drains the serial link more slowly than targets are written
+// to it; they queue, arrive ever later, and the firmware refuses those more than its
+// pursuit timeout after their instants (FaultCode::target_late). The governor watches what
+// the link delivers, once per target sent, and answers the rate to stream at:
+//   - late: telemetry arriving later than the link's own floor by more than late_ms, or
+//     any target refused as late. The rate is cut multiplicatively (by `cut`), at most
+//     once per `settle_s`: a cut takes a while to drain what is already queued, and
+//     cutting again on the same backlog would overshoot to the floor.
+//   - on time (within on_time_ms of the floor): the rate creeps back up, linearly at
+//     creep_per_s times the asked rate each second.
+//   - in between: held.
+// The rate stays within [floor_hz, asked_hz]. Deterministic: the caller supplies the
+// time, so a test feeds it a sequence and checks the answers.
+//
+// The link's floor is the least lateness seen so far: a link's fixed delay (QEMU's UART
+// moves a frame in a few ms) is not the link falling behind.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace headkit::device {
+
+struct StreamRateOptions {
+  double asked_hz = 100;      // the rate wanted, and the most streamed
+  double floor_hz = 25;       // the least streamed, however late the link
+  double late_ms = 15;        // lateness over the link's floor that counts as falling behind
+  double on_time_ms = 5;      // ... and under which the link keeps up
+  double cut = 0.7;           // the rate's factor at each cut, in (0, 1)
+  double settle_s = 0.15;     // the least time between cuts
+  double creep_per_s = 0.25;  // recovery, in asked rates per second
+};
+
+// What rate a stream ran at: over every target sent (one update() each).
+struct StreamRateSummary {
+  double asked_hz = 0;
+  double min_hz = 0, median_hz = 0, final_hz = 0;
+  int cuts = 0;          // how often the rate was cut
+  bool reduced = false;  // some target went out below the asked rate
+  int targets = 0;       // updates seen
+};
+
+class StreamRateGovernor {
+ public:
+  // InvalidArgument naming the option if any is not finite or out of its range
+  // (0 < floor_hz <= asked_hz, 0 <= on_time_ms <= late_ms, 0 < cut < 1, settle_s >= 0,
+  // creep_per_s >= 0).
+  explicit StreamRateGovernor(const StreamRateOptions& options);
+
+  // One target about to go out at `now_s` (any monotonic clock, seconds): the worst
+  // telemetry lateness (ms, received minus MCU stamp on the host clock) seen since the
+  // last update, NaN if no telemetry arrived; how many targets the firmware refused as
+  // late since the last update. Returns the rate to send this target at (Hz). Time going
+  // backwards, or a lateness of +-infinity, is InvalidArgument.
+  double update(double now_s, double lateness_ms, uint32_t refused_late);
+
+  double rate_hz() const { return rate_hz_; }
+  bool at_floor() const { return rate_hz_ <= options_.floor_hz; }
+  const StreamRateOptions& options() const { return options_; }
+  StreamRateSummary summary() const;
+
+ private:
+  StreamRateOptions options_;
+  double rate_hz_;
+  double link_floor_ms_;   // the least lateness seen (NaN until some)
+  double last_s_;          // of the last update (NaN before the first)
+  double last_cut_s_;      // of the last cut (NaN before the first)
+  int cuts_ = 0;
+  std::vector<double> rates_hz_;  // the rate of each update, for the summary
+};
+
+}  // namespace headkit::device

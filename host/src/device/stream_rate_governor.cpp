@@ -1,0 +1,78 @@
+#include "headkit/device/stream_rate_governor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "headkit/error.hpp"
+
+namespace headkit::device {
+namespace {
+
+void require(bool ok, const char* option, double value, const char* range) {
+  if (!ok) {
+    throw InvalidArgument(std::string("StreamRateOptions::") + option + " = " + std::to_string(value) + ": must be " +
+                          range);
+  }
+}
+
+}  // namespace
+
+StreamRateGovernor::StreamRateGovernor(const StreamRateOptions& o)
+    : options_(o), rate_hz_(o.asked_hz), link_floor_ms_(NAN), last_s_(NAN), last_cut_s_(NAN) {
+  require(std::isfinite(o.asked_hz) && o.asked_hz > 0, "asked_hz", o.asked_hz, "finite and positive");
+  require(std::isfinite(o.floor_hz) && o.floor_hz > 0 && o.floor_hz <= o.asked_hz, "floor_hz", o.floor_hz,
+          "positive and at most asked_hz");
+  require(std::isfinite(o.late_ms) && o.late_ms >= 0, "late_ms", o.late_ms, "finite and not negative");
+  require(std::isfinite(o.on_time_ms) && o.on_time_ms >= 0 && o.on_time_ms <= o.late_ms, "on_time_ms", o.on_time_ms,
+          "in [0, late_ms]");
+  require(std::isfinite(o.cut) && o.cut > 0 && o.cut < 1, "cut", o.cut, "in (0, 1)");
+  require(std::isfinite(o.settle_s) && o.settle_s >= 0, "settle_s", o.settle_s, "finite and not negative");
+  require(std::isfinite(o.creep_per_s) && o.creep_per_s >= 0, "creep_per_s", o.creep_per_s, "finite and not negative");
+}
+
+double StreamRateGovernor::update(double now_s, double lateness_ms, uint32_t refused_late) {
+  if (!std::isfinite(now_s) || now_s < last_s_) {
+    throw InvalidArgument("StreamRateGovernor::update: time " + std::to_string(now_s) + " s is not finite or runs back");
+  }
+  if (std::isinf(lateness_ms)) throw InvalidArgument("StreamRateGovernor::update: the lateness is infinite");
+  const double dt_s = std::isnan(last_s_) ? 0.0 : now_s - last_s_;
+  last_s_ = now_s;
+
+  const bool heard = !std::isnan(lateness_ms);
+  if (heard && !(lateness_ms >= link_floor_ms_)) link_floor_ms_ = lateness_ms;  // also when the floor is NaN
+  const double excess_ms = heard ? lateness_ms - link_floor_ms_ : NAN;
+
+  if (refused_late > 0 || (heard && excess_ms > options_.late_ms)) {
+    if (std::isnan(last_cut_s_) || now_s - last_cut_s_ >= options_.settle_s) {
+      rate_hz_ = std::max(options_.floor_hz, rate_hz_ * options_.cut);
+      last_cut_s_ = now_s;
+      ++cuts_;
+    }
+  } else if (heard && excess_ms <= options_.on_time_ms) {
+    rate_hz_ = std::min(options_.asked_hz, rate_hz_ + options_.creep_per_s * options_.asked_hz * dt_s);
+  }
+  // Heard nothing, or between on time and late: hold.
+  rates_hz_.push_back(rate_hz_);
+  return rate_hz_;
+}
+
+StreamRateSummary StreamRateGovernor::summary() const {
+  StreamRateSummary s;
+  s.asked_hz = options_.asked_hz;
+  s.final_hz = rate_hz_;
+  s.cuts = cuts_;
+  s.targets = static_cast<int>(rates_hz_.size());
+  if (rates_hz_.empty()) {
+    s.min_hz = s.median_hz = rate_hz_;
+    return s;
+  }
+  std::vector<double> sorted = rates_hz_;
+  std::sort(sorted.begin(), sorted.end());
+  s.min_hz = sorted.front();
+  s.median_hz = sorted[sorted.size() / 2];
+  s.reduced = s.min_hz < options_.asked_hz;
+  return s;
+}
+
+}  // namespace headkit::device

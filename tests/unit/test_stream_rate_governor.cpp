@@ -1,0 +1,175 @@
+// StreamRateGovernor: fed sequences of telemetry lateness and late-target refusals, it
+// cuts the stream rate multiplicatively while the link falls behind, creeps back while it
+// keeps up, and stays between the floor and the asked rate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "headkit/device/stream_rate_governor.hpp"
+#include "headkit/error.hpp"
+
+namespace headkit::device {
+namespace {
+
+StreamRateOptions hundred_hz() {
+  StreamRateOptions o;
+  o.asked_hz = 100;
+  o.floor_hz = 25;
+  o.late_ms = 15;
+  o.on_time_ms = 5;
+  o.cut = 0.5;
+  o.settle_s = 0.1;
+  o.creep_per_s = 0.5;  // 50 Hz a second
+  return o;
+}
+
+// Feeds `lateness_ms` every 10 ms for `seconds`, from `t_s` on; returns the time after.
+double feed(StreamRateGovernor& g, double t_s, double seconds, double lateness_ms, uint32_t refused = 0) {
+  for (double end = t_s + seconds; t_s < end - 1e-9; t_s += 0.01) g.update(t_s, lateness_ms, refused);
+  return t_s;
+}
+
+TEST(StreamRateGovernor, AnOnTimeLinkGetsTheAskedRateThroughout) {
+  StreamRateGovernor g(hundred_hz());
+  feed(g, 0, 2.0, 3.0);
+  const StreamRateSummary s = g.summary();
+  EXPECT_EQ(s.min_hz, 100);
+  EXPECT_EQ(s.median_hz, 100);
+  EXPECT_EQ(s.final_hz, 100);
+  EXPECT_FALSE(s.reduced);
+  EXPECT_EQ(s.cuts, 0);
+  EXPECT_EQ(s.targets, 200);
+}
+
+TEST(StreamRateGovernor, AFixedLinkDelayIsNotFallingBehind) {
+  // QEMU's UART delays every frame a few ms: lateness over that floor is what counts.
+  StreamRateGovernor g(hundred_hz());
+  double t = feed(g, 0, 0.5, 30.0);
+  t = feed(g, t, 0.5, 40.0);  // 10 ms over the floor: between on time and late, held
+  EXPECT_EQ(g.rate_hz(), 100);
+  g.update(t, 46.0, 0);  // 16 ms over: late
+  EXPECT_EQ(g.rate_hz(), 50);
+}
+
+TEST(StreamRateGovernor, LatenessCutsMultiplicativelyOncePerSettleTimeDownToTheFloor) {
+  StreamRateGovernor g(hundred_hz());
+  g.update(0.0, 2.0, 0);  // the link's floor: 2 ms
+  EXPECT_EQ(g.update(0.01, 40.0, 0), 50);
+  EXPECT_EQ(g.update(0.05, 40.0, 0), 50);  // within settle_s of the cut: the backlog still drains
+  EXPECT_EQ(g.update(0.109, 40.0, 0), 50);
+  EXPECT_EQ(g.update(0.11, 40.0, 0), 25);
+  EXPECT_EQ(g.update(0.30, 40.0, 0), 25);  // 12.5 would be below the floor
+  EXPECT_TRUE(g.at_floor());
+  EXPECT_EQ(g.summary().cuts, 3);  // the last one clamped
+}
+
+TEST(StreamRateGovernor, ARefusedTargetCutsEvenWithNoTelemetry) {
+  StreamRateGovernor g(hundred_hz());
+  EXPECT_EQ(g.update(0.0, NAN, 0), 100);  // nothing heard: held
+  EXPECT_EQ(g.update(0.01, NAN, 3), 50);
+  EXPECT_EQ(g.update(0.02, 1.0, 0), 50 + 0.5 * 100 * 0.01);  // on time: creeps
+}
+
+TEST(StreamRateGovernor, RecoversLinearlyOnceTheLinkKeepsUpAndNotBeyondTheAskedRate) {
+  StreamRateGovernor g(hundred_hz());
+  g.update(0.0, 2.0, 0);
+  g.update(0.01, 50.0, 0);
+  g.update(0.2, 50.0, 0);
+  ASSERT_EQ(g.rate_hz(), 25);
+  // 75 Hz to recover at 50 Hz/s: 1.5 s.
+  double t = feed(g, 0.21, 1.0, 2.0);
+  EXPECT_NEAR(g.rate_hz(), 25 + 50 * 1.0, 1e-6);
+  t = feed(g, t, 1.0, 2.0);
+  EXPECT_EQ(g.rate_hz(), 100);
+  const StreamRateSummary s = g.summary();
+  EXPECT_TRUE(s.reduced);
+  EXPECT_EQ(s.min_hz, 25);
+  EXPECT_EQ(s.final_hz, 100);
+  EXPECT_EQ(s.cuts, 2);
+}
+
+TEST(StreamRateGovernor, TheSummaryMedianIsOverTheTargetsSent) {
+  StreamRateGovernor g(hundred_hz());
+  g.update(0.0, 0.0, 0);
+  g.update(0.01, 0.0, 1);  // 50
+  g.update(0.02, 10.0, 0);  // held at 50
+  g.update(0.03, 10.0, 0);  // 50
+  g.update(0.04, 10.0, 0);  // 50
+  const StreamRateSummary s = g.summary();
+  EXPECT_EQ(s.targets, 5);
+  EXPECT_EQ(s.median_hz, 50);
+  EXPECT_EQ(s.min_hz, 50);
+  EXPECT_TRUE(s.reduced);
+}
+
+TEST(StreamRateGovernor, OverRandomLinksTheRateStaysBoundedAndMovesOnlyAsItsRulesSay) {
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 200; ++trial) {
+    StreamRateOptions o;
+    std::uniform_real_distribution<double> unit(0, 1);
+    o.asked_hz = 10 + 490 * unit(rng);
+    o.floor_hz = o.asked_hz * (0.05 + 0.95 * unit(rng));
+    o.late_ms = 1 + 30 * unit(rng);
+    o.on_time_ms = o.late_ms * unit(rng);
+    o.cut = 0.1 + 0.85 * unit(rng);
+    o.settle_s = 0.3 * unit(rng);
+    o.creep_per_s = 2 * unit(rng);
+    StreamRateGovernor g(o);
+    double t = 0, floor_ms = INFINITY, last_cut = -INFINITY;
+    for (int k = 0; k < 400; ++k) {
+      t += 0.02 * unit(rng);
+      const double lateness = unit(rng) < 0.1 ? NAN : 2 + 60 * unit(rng) * unit(rng);
+      const uint32_t refused = unit(rng) < 0.05 ? 1 + static_cast<uint32_t>(5 * unit(rng)) : 0;
+      if (!std::isnan(lateness)) floor_ms = std::min(floor_ms, lateness);
+      const double before = g.rate_hz();
+      const double after = g.update(t, lateness, refused);
+      ASSERT_GE(after, o.floor_hz);
+      ASSERT_LE(after, o.asked_hz);
+      const bool late = refused > 0 || (!std::isnan(lateness) && lateness - floor_ms > o.late_ms);
+      const bool on_time = !late && !std::isnan(lateness) && lateness - floor_ms <= o.on_time_ms;
+      if (after < before) {
+        ASSERT_TRUE(late) << "cut while the link kept up, trial " << trial;
+        ASSERT_GE(t - last_cut, o.settle_s);
+        ASSERT_NEAR(after, std::max(o.floor_hz, before * o.cut), 1e-9);
+      }
+      if (after > before) {
+        ASSERT_TRUE(on_time) << "raised while the link fell behind, trial " << trial;
+      }
+      if (late && t - last_cut >= o.settle_s) last_cut = t;  // a cut (or one clamped at the floor)
+    }
+    const StreamRateSummary s = g.summary();
+    EXPECT_LE(s.min_hz, s.median_hz);
+    EXPECT_LE(s.median_hz, o.asked_hz);
+    EXPECT_EQ(s.reduced, s.min_hz < o.asked_hz);
+    EXPECT_EQ(s.final_hz, g.rate_hz());
+  }
+}
+
+TEST(StreamRateGovernor, BadOptionsAndInputsAreNamed) {
+  const auto refused = [](auto change, const char* name) {
+    StreamRateOptions o = hundred_hz();
+    change(o);
+    try {
+      StreamRateGovernor g(o);
+      ADD_FAILURE() << name << " was taken";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  refused([](StreamRateOptions& o) { o.asked_hz = NAN; }, "asked_hz");
+  refused([](StreamRateOptions& o) { o.floor_hz = 200; }, "floor_hz");
+  refused([](StreamRateOptions& o) { o.floor_hz = 0; }, "floor_hz");
+  refused([](StreamRateOptions& o) { o.cut = 1; }, "cut");
+  refused([](StreamRateOptions& o) { o.on_time_ms = 20; }, "on_time_ms");
+  refused([](StreamRateOptions& o) { o.settle_s = -1; }, "settle_s");
+  refused([](StreamRateOptions& o) { o.creep_per_s = INFINITY; }, "creep_per_s");
+  StreamRateGovernor g(hundred_hz());
+  g.update(1.0, 2.0, 0);
+  EXPECT_THROW(g.update(0.5, 2.0, 0), InvalidArgument);  // time ran back
+  EXPECT_THROW(g.update(NAN, 2.0, 0), InvalidArgument);
+  EXPECT_THROW(g.update(2.0, INFINITY, 0), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace headkit::device
