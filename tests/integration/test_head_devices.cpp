@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -196,6 +197,33 @@ TEST_P(HeadDevice, AHostThatFallsBehindGetsLinkBehindNotAGazeFigure) {
   for (const auto& a : head->status().axes) EXPECT_NE(a.state, protocol::AxisState::fault);
 }
 
+TEST_P(HeadDevice, MovingAnEStoppedOrDisabledHeadIsADeviceFaultNamingEachAxis) {
+  auto head = connect();
+  head->enable();
+  head->estop();
+  try {
+    head->move_to({5, 0, 0});
+    FAIL() << "an e-stopped head took a move";
+  } catch (const DeviceFault& e) {
+    EXPECT_NE(std::string(e.what()).find("e-stopped"), std::string::npos) << e.what();
+    for (const auto& a : e.axes()) EXPECT_EQ(a.state, protocol::AxisState::estop);
+    // An e-stop names no axis: it is the head's code.
+    EXPECT_NE(std::find(e.codes().begin(), e.codes().end(), protocol::FaultCode::estop), e.codes().end()) << e.what();
+  }
+  // Enabling clears it; a disabled axis then is a fault to wait on, not a bare Error.
+  head->enable();
+  head->disable(1);
+  head->move_to({5, 0, 0});
+  try {
+    head->wait_settled(0.05, 1s);
+    FAIL() << "a disabled axis settled";
+  } catch (const DeviceFault& e) {
+    EXPECT_NE(std::string(e.what()).find("alt is disabled"), std::string::npos) << e.what();
+    EXPECT_EQ(e.axes()[0].state, protocol::AxisState::disabled);
+    EXPECT_TRUE(e.axes()[0].codes.empty()) << e.what();  // the e-stop before the enable is history
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(SimAndQemu, HeadDevice, testing::Values(DeviceProcess::Kind::sim, DeviceProcess::Kind::qemu),
                          device_name);
 
@@ -207,8 +235,13 @@ TEST(HeadSim, AStuckEncoderFaultsAndTheMotorsGoOff) {
   try {
     head->wait_settled(0.05, 2s);
     FAIL() << "a frozen encoder must fault";
-  } catch (const Error& e) {
+  } catch (const DeviceFault& e) {
     EXPECT_NE(std::string(e.what()).find("encoder"), std::string::npos) << e.what();
+    // The code on the axis that reported it (alt's encoder was frozen), and on the head.
+    const auto& alt = e.axes()[0].codes;
+    EXPECT_NE(std::find(alt.begin(), alt.end(), protocol::FaultCode::encoder), alt.end()) << e.what();
+    EXPECT_NE(std::find(e.codes().begin(), e.codes().end(), protocol::FaultCode::encoder), e.codes().end());
+    for (const auto& a : e.axes()) EXPECT_EQ(a.state, protocol::AxisState::fault);
   }
   const HeadStatus st = head->status();
   for (const auto& a : st.axes) {

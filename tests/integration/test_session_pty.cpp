@@ -17,6 +17,9 @@
 #include <cstdio>
 #include <cstring>
 #include <condition_variable>
+#include <functional>
+#include <future>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -236,7 +239,7 @@ TEST(SessionPty, ReconnectsWhenTheDeviceComesBackAtItsName) {
   ::unlink(link.c_str());
 }
 
-// Waits up to `limit` for `done`; a handler stuck in a deadlock never gets there.
+// Waits up to `limit` for `done`.
 template <class Done>
 bool within(std::chrono::milliseconds limit, Done done) {
   const auto deadline = std::chrono::steady_clock::now() + limit;
@@ -247,70 +250,84 @@ bool within(std::chrono::milliseconds limit, Done done) {
   return true;
 }
 
+// Runs `body` on a thread of its own and waits up to `limit` for it to return. A body
+// stuck in a deadlock is left behind, detached, with everything it made (so `body` must
+// own what it uses): the test fails instead of hanging.
+bool returns_within(std::chrono::milliseconds limit, std::function<void()> body) {
+  auto returned = std::make_shared<std::promise<void>>();
+  std::future<void> future = returned->get_future();
+  std::thread([returned, body = std::move(body)] {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "threw: " << e.what();
+    }
+    returned->set_value();
+  }).detach();
+  return future.wait_for(limit) == std::future_status::ready;
+}
+
 // The handler once ran with the session's lock held: one calling mcu_time_at() (as every
-// streamer that stamps a target from a frame would) deadlocked the I/O thread.
+// streamer that stamps a target from a frame would) deadlocked the I/O thread, and with it
+// the subscribe_telemetry() call waiting for its ack.
 TEST(SessionThreads, ATelemetryHandlerMayCallWhatDoesNotWaitOnTheHead) {
-  PtyDevice device;
-  auto session = Session::open(device.path());
-  std::atomic<int> returned{0};
-  std::atomic<double> last_mcu_us{0};
-  Session* const s = session.get();
-  session->subscribe_telemetry(500, [&, s](const Telemetry&, double host_us) {
-    last_mcu_us = s->mcu_time_at(host_us);
-    (void)s->clock();
-    (void)s->fault_tally(FaultCode::target_late);
-    (void)s->telemetry_received();
-    (void)s->retransmissions();
-    (void)s->reported_fault_bits(0);
-    AxisTargets t;  // a setpoint in answer to a frame: a streamer's loop in its handler
-    s->send_setpoint(t);
-    ++returned;
+  auto returned = std::make_shared<std::atomic<int>>(0);
+  auto last_mcu_us = std::make_shared<std::atomic<double>>(0);
+  const bool finished = returns_within(std::chrono::milliseconds(5000), [returned, last_mcu_us] {
+    PtyDevice device;
+    auto session = Session::open(device.path());
+    Session* const s = session.get();
+    session->subscribe_telemetry(500, [=](const Telemetry&, double host_us) {
+      *last_mcu_us = s->mcu_time_at(host_us);
+      (void)s->clock();
+      (void)s->fault_tally(FaultCode::target_late);
+      (void)s->telemetry_received();
+      (void)s->retransmissions();
+      (void)s->reported_fault_bits(0);
+      s->send_setpoint(AxisTargets{});  // a setpoint in answer to a frame: a streamer in its handler
+      ++*returned;
+    });
+    within(std::chrono::milliseconds(3000), [&] { return *returned >= 50; });
+    session->subscribe_telemetry(0, nullptr);
   });
-  if (!within(std::chrono::milliseconds(3000), [&] { return returned >= 50; })) {
-    // Deadlocked: the I/O thread cannot be joined, so the session is left to the process's end.
-    (void)session.release();
-    FAIL() << "the telemetry handler never returned from calling back into the session (" << returned << " did)";
-  }
-  session->subscribe_telemetry(0, nullptr);
-  EXPECT_GT(last_mcu_us.load(), 0.0);
+  ASSERT_TRUE(finished) << "deadlocked: the telemetry handler never returned from calling back into the session ("
+                        << *returned << " calls did)";
+  EXPECT_GE(returned->load(), 50);
+  EXPECT_GT(last_mcu_us->load(), 0.0);
 }
 
 TEST(SessionThreads, AHandlerCallingWhatWaitsOnTheHeadGetsAnErrorNotADeadlock) {
-  PtyDevice device;
-  auto session = Session::open(device.path());
-  std::mutex m;
-  std::vector<std::string> errors;
-  std::atomic<int> tried{0};
-  Session* const s = session.get();
-  session->subscribe_telemetry(500, [&, s](const Telemetry&, double) {
-    if (tried > 0) return;
-    ++tried;
-    const auto attempt = [&](auto call) {
-      try {
-        call();
-        std::lock_guard<std::mutex> lock(m);
-        errors.push_back("");
-      } catch (const Error& e) {
-        std::lock_guard<std::mutex> lock(m);
-        errors.push_back(e.what());
-      }
-    };
-    attempt([s] { s->command(Ping{}); });
-    attempt([s] { s->request_stats(); });
-    attempt([s] { s->subscribe_telemetry(0, nullptr); });
-    attempt([s] { s->reconnect(); });
-    ++tried;
+  auto errors = std::make_shared<std::vector<std::string>>();  // written by the handler, read after it
+  const bool finished = returns_within(std::chrono::milliseconds(5000), [errors] {
+    PtyDevice device;
+    auto session = Session::open(device.path());
+    Session* const s = session.get();
+    std::atomic<bool> tried{false}, done{false};
+    session->subscribe_telemetry(500, [&, s](const Telemetry&, double) {
+      if (tried.exchange(true)) return;
+      const auto attempt = [&](auto call) {
+        try {
+          call();
+          errors->push_back("");
+        } catch (const Error& e) {
+          errors->push_back(e.what());
+        }
+      };
+      attempt([s] { s->command(Ping{}); });
+      attempt([s] { s->request_stats(); });
+      attempt([s] { s->subscribe_telemetry(0, nullptr); });
+      attempt([s] { s->reconnect(); });
+      done = true;
+    });
+    within(std::chrono::milliseconds(3000), [&] { return done.load(); });
+    session->subscribe_telemetry(0, nullptr);
+    // And the session carries on: the refusals changed nothing.
+    EXPECT_NO_THROW(session->command(Ping{}));
   });
-  if (!within(std::chrono::milliseconds(3000), [&] { return tried >= 2; })) {
-    (void)session.release();
-    FAIL() << "a handler calling command() deadlocked the session";
-  }
-  std::lock_guard<std::mutex> lock(m);
-  ASSERT_EQ(errors.size(), 4u);
-  for (const auto& e : errors) EXPECT_NE(e.find("telemetry handler"), std::string::npos) << "'" << e << "'";
-  EXPECT_NE(errors[0].find("ping"), std::string::npos) << errors[0];
-  // And the session carries on: the refusal changed nothing.
-  EXPECT_NO_THROW(session->command(Ping{}));
+  ASSERT_TRUE(finished) << "a handler calling command() deadlocked the session";
+  ASSERT_EQ(errors->size(), 4u);
+  for (const auto& e : *errors) EXPECT_NE(e.find("telemetry handler"), std::string::npos) << "'" << e << "'";
+  EXPECT_NE(errors->front().find("ping"), std::string::npos) << errors->front();
 }
 
 TEST(SessionThreads, OnceSubscribeReturnsTheHandlerItReplacedNeverRunsAgain) {

@@ -3,7 +3,16 @@
 // 100 deg/s and 500 mm/s the held point stays within 2 px of both centres with the
 // gaze-Jacobian feed-forward (on QEMU within 2 px RMS, see below), and without it does markedly worse (so the feed-forward is
 // what holds it); each point triangulates back to within its stated uncertainty.
+// And on QEMU with three busy loops beside it on two cores (where the fixed 100 Hz stream
+// once fell 103 ms behind and the firmware refused 34 targets), the session completes:
+// hold_gaze slows its stream to what the link carries and the figure says so.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
 
 #include "head_device_fixture.hpp"
 #include "vision_session.hpp"
@@ -49,7 +58,68 @@ TEST_P(VisionSession, FixatesHoldsGazeWhileTheArmSwaysAndTriangulates) {
   EXPECT_GT(without.rms_right_px, 3 * with.rms_right_px);
   EXPECT_LT(r.after_hold.left_px, 0.9);
   EXPECT_LT(r.after_hold.triangulation_error_mm, 4 * r.after_hold.depth_sd_mm + 0.5);
+  for (const auto& h : r.holds) {
+    EXPECT_EQ(h.stream_rate.asked_hz, 100.0);
+    EXPECT_EQ(h.stream_rate.reduced, h.stream_rate.min_hz < h.stream_rate.asked_hz);
+  }
 }
+
+// Processes that only burn CPU, started by the test and killed (by their own ids) when
+// it ends.
+class BusyLoops {
+ public:
+  explicit BusyLoops(int count) {
+    for (int i = 0; i < count; ++i) {
+      char sh[] = "sh", c[] = "-c", loop[] = "while :; do :; done";
+      char* argv[] = {sh, c, loop, nullptr};
+      pid_t pid = -1;
+      if (posix_spawnp(&pid, "sh", nullptr, nullptr, argv, environ) == 0) pids_.push_back(pid);
+    }
+  }
+  ~BusyLoops() {
+    for (pid_t pid : pids_) ::kill(pid, SIGKILL);
+    for (pid_t pid : pids_) ::waitpid(pid, nullptr, 0);
+  }
+  std::size_t running() const { return pids_.size(); }
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
+class VisionSessionUnderLoad : public HeadDevice {};
+
+TEST_P(VisionSessionUnderLoad, CompletesBesideThreeBusyLoopsAtTheRateTheLinkCarries) {
+  const BusyLoops busy(3);
+  ASSERT_EQ(busy.running(), 3u);
+  auto head = HeadClient::open(device_->port(), 500);
+  const cli::VisionSessionOptions options;
+  const cli::VisionSessionReport r = cli::run_vision_session(*head, options);  // LinkBehind fails it
+
+  ASSERT_EQ(r.holds.size(), 2u);
+  for (const auto& h : r.holds) {
+    std::printf("under load, %s feed-forward: %.2f/%.2f px worst, %.2f/%.2f px RMS (left/right), %d frames, "
+                "telemetry %.1f ms median %.1f ms worst; stream %.0f Hz asked, %.1f min, %.1f median, %.1f final, "
+                "%d cuts%s, %u targets refused late\n",
+                h.feed_forward ? "with" : "without", h.worst_left_px, h.worst_right_px, h.rms_left_px, h.rms_right_px,
+                h.frames, h.telemetry_latency_median_ms, h.telemetry_latency_worst_ms, h.stream_rate.asked_hz,
+                h.stream_rate.min_hz, h.stream_rate.median_hz, h.stream_rate.final_hz, h.stream_rate.cuts,
+                h.stream_rate.reduced ? " (reduced)" : "", h.late_refused);
+    EXPECT_GT(h.frames, 200);  // 2 s of telemetry, however starved
+    EXPECT_TRUE(std::isfinite(h.rms_left_px) && std::isfinite(h.rms_right_px));
+    // The rate used is reported, within its bounds, and a reduced one is flagged.
+    EXPECT_EQ(h.stream_rate.asked_hz, options.stream_hz);
+    EXPECT_GE(h.stream_rate.min_hz, options.min_stream_hz);
+    EXPECT_LE(h.stream_rate.min_hz, h.stream_rate.median_hz);
+    EXPECT_LE(h.stream_rate.median_hz, options.stream_hz);
+    EXPECT_EQ(h.stream_rate.reduced, h.stream_rate.min_hz < options.stream_hz);
+    EXPECT_GT(h.stream_rate.targets, 0);
+  }
+  // The feed-forward still holds the point far better than positions alone.
+  EXPECT_LT(r.holds[0].rms_left_px, r.holds[1].rms_left_px);
+  EXPECT_LT(r.holds[0].rms_right_px, r.holds[1].rms_right_px);
+}
+
+INSTANTIATE_TEST_SUITE_P(Qemu, VisionSessionUnderLoad, testing::Values(DeviceProcess::Kind::qemu), device_name);
 
 INSTANTIATE_TEST_SUITE_P(SimAndQemu, VisionSession,
                          testing::Values(DeviceProcess::Kind::sim, DeviceProcess::Kind::qemu), device_name);
