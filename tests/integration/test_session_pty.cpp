@@ -1,15 +1,26 @@
 // The host's device session against a firmware endpoint on the other end of a real
 // pseudo-terminal (the way headkit-sim and the QEMU image serve the protocol): handshake,
-// commands exactly once, refusals, telemetry, a mismatched schema, the device vanishing.
+// commands exactly once, refusals, telemetry, a mismatched schema, the device vanishing;
+// what a telemetry handler may call back (the session's threading contract); ports that
+// cannot be opened.
 #include <gtest/gtest.h>
 #include <poll.h>
 #include <pty.h>
 #include <unistd.h>
 
+#include <dirent.h>
+
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <condition_variable>
+#include <functional>
+#include <future>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "headkit/device/session.hpp"
@@ -205,7 +216,7 @@ TEST(SessionPty, TheDeviceDisappearingIsAClearErrorAndReconnectionNeedsItBack) {
   device->unplug();
   EXPECT_NE(command_until_lost(*session).find("device lost"), std::string::npos);
   EXPECT_FALSE(session->connected());
-  EXPECT_THROW(session->reconnect(), Error);  // the pty is gone
+  EXPECT_THROW(session->reconnect(), PortUnavailable);  // the pty is gone
 }
 
 TEST(SessionPty, ReconnectsWhenTheDeviceComesBackAtItsName) {
@@ -229,16 +240,183 @@ TEST(SessionPty, ReconnectsWhenTheDeviceComesBackAtItsName) {
   ::unlink(link.c_str());
 }
 
-TEST(Transport, PortsEnumerateAndAMissingPortIsAClearError) {
+// Waits up to `limit` for `done`.
+template <class Done>
+bool within(std::chrono::milliseconds limit, Done done) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+// Runs `body` on a thread of its own and waits up to `limit` for it to return. A body
+// stuck in a deadlock is left behind, detached, with everything it made (so `body` must
+// own what it uses): the test fails instead of hanging.
+bool returns_within(std::chrono::milliseconds limit, std::function<void()> body) {
+  auto returned = std::make_shared<std::promise<void>>();
+  std::future<void> future = returned->get_future();
+  std::thread([returned, body = std::move(body)] {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "threw: " << e.what();
+    }
+    returned->set_value();
+  }).detach();
+  return future.wait_for(limit) == std::future_status::ready;
+}
+
+// The handler once ran with the session's lock held: one calling mcu_time_at() (as every
+// streamer that stamps a target from a frame would) deadlocked the I/O thread, and with it
+// the subscribe_telemetry() call waiting for its ack.
+TEST(SessionThreads, ATelemetryHandlerMayCallWhatDoesNotWaitOnTheHead) {
+  auto returned = std::make_shared<std::atomic<int>>(0);
+  auto last_mcu_us = std::make_shared<std::atomic<double>>(0);
+  const bool finished = returns_within(std::chrono::milliseconds(5000), [returned, last_mcu_us] {
+    PtyDevice device;
+    auto session = Session::open(device.path());
+    Session* const s = session.get();
+    session->subscribe_telemetry(500, [=](const Telemetry&, double host_us) {
+      *last_mcu_us = s->mcu_time_at(host_us);
+      (void)s->clock();
+      (void)s->fault_tally(FaultCode::target_late);
+      (void)s->telemetry_received();
+      (void)s->retransmissions();
+      (void)s->reported_fault_bits(0);
+      s->send_setpoint(AxisTargets{});  // a setpoint in answer to a frame: a streamer in its handler
+      ++*returned;
+    });
+    within(std::chrono::milliseconds(3000), [&] { return *returned >= 50; });
+    session->subscribe_telemetry(0, nullptr);
+  });
+  ASSERT_TRUE(finished) << "deadlocked: the telemetry handler never returned from calling back into the session ("
+                        << *returned << " calls did)";
+  EXPECT_GE(returned->load(), 50);
+  EXPECT_GT(last_mcu_us->load(), 0.0);
+}
+
+TEST(SessionThreads, AHandlerCallingWhatWaitsOnTheHeadGetsAnErrorNotADeadlock) {
+  auto errors = std::make_shared<std::vector<std::string>>();  // written by the handler, read after it
+  const bool finished = returns_within(std::chrono::milliseconds(5000), [errors] {
+    PtyDevice device;
+    auto session = Session::open(device.path());
+    Session* const s = session.get();
+    std::atomic<bool> tried{false}, done{false};
+    session->subscribe_telemetry(500, [&, s](const Telemetry&, double) {
+      if (tried.exchange(true)) return;
+      const auto attempt = [&](auto call) {
+        try {
+          call();
+          errors->push_back("");
+        } catch (const Error& e) {
+          errors->push_back(e.what());
+        }
+      };
+      attempt([s] { s->command(Ping{}); });
+      attempt([s] { s->request_stats(); });
+      attempt([s] { s->subscribe_telemetry(0, nullptr); });
+      attempt([s] { s->reconnect(); });
+      done = true;
+    });
+    within(std::chrono::milliseconds(3000), [&] { return done.load(); });
+    session->subscribe_telemetry(0, nullptr);
+    // And the session carries on: the refusals changed nothing.
+    EXPECT_NO_THROW(session->command(Ping{}));
+  });
+  ASSERT_TRUE(finished) << "a handler calling command() deadlocked the session";
+  ASSERT_EQ(errors->size(), 4u);
+  for (const auto& e : *errors) EXPECT_NE(e.find("telemetry handler"), std::string::npos) << "'" << e << "'";
+  EXPECT_NE(errors->front().find("ping"), std::string::npos) << errors->front();
+}
+
+TEST(SessionThreads, OnceSubscribeReturnsTheHandlerItReplacedNeverRunsAgain) {
+  PtyDevice device;
+  auto session = Session::open(device.path());
+  for (int swap = 0; swap < 20; ++swap) {
+    std::atomic<bool> inside{false}, replaced{false};
+    std::atomic<int> calls_after{0}, calls{0};
+    session->subscribe_telemetry(1000, [&](const Telemetry&, double) {
+      inside = true;
+      if (replaced) ++calls_after;
+      ++calls;
+      std::this_thread::sleep_for(std::chrono::microseconds(300));  // widen the window
+      inside = false;
+    });
+    ASSERT_TRUE(within(std::chrono::milliseconds(2000), [&] { return calls > 0; }));
+    session->subscribe_telemetry(1000, [](const Telemetry&, double) {});
+    replaced = true;
+    EXPECT_FALSE(inside.load()) << "swap " << swap;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    EXPECT_EQ(calls_after.load(), 0) << "swap " << swap;
+  }
+  session->subscribe_telemetry(0, nullptr);
+}
+
+TEST(SessionThreads, AHandlerThatThrowsEndsTheSessionSayingSo) {
+  PtyDevice device;
+  auto session = Session::open(device.path());
+  session->subscribe_telemetry(500, [](const Telemetry&, double) { throw std::runtime_error("no room for frames"); });
+  ASSERT_TRUE(within(std::chrono::milliseconds(2000), [&] { return !session->connected(); }));
+  try {
+    session->command(Ping{});
+    FAIL() << "a session whose handler threw carried on";
+  } catch (const DeviceLost& e) {
+    EXPECT_NE(std::string(e.what()).find("no room for frames"), std::string::npos) << e.what();
+  }
+}
+
+int open_descriptors() {
+  int n = 0;
+  if (DIR* d = ::opendir("/proc/self/fd")) {
+    while (::readdir(d) != nullptr) ++n;
+    ::closedir(d);
+  }
+  return n;
+}
+
+TEST(Transport, PortsEnumerateAndAPortThatCannotBeOpenedIsPortUnavailable) {
   const auto ports = list_ports();  // none on a CI machine, perhaps: it must not fail
   for (const auto& p : ports) EXPECT_FALSE(p.name.empty());
+  // Not a bad argument (the name may be right, the head unplugged): a device error.
   try {
     open_serial_port("/dev/ttyNOSUCHPORT0");
     ADD_FAILURE() << "opened a port that does not exist";
-  } catch (const InvalidArgument& e) {
+  } catch (const PortUnavailable& e) {
+    EXPECT_EQ(e.port(), "/dev/ttyNOSUCHPORT0");
     EXPECT_NE(std::string(e.what()).find("/dev/ttyNOSUCHPORT0"), std::string::npos);
+    EXPECT_FALSE(e.os_reason().empty());
   }
-  EXPECT_THROW(open_tty("/dev/null"), InvalidArgument);  // not a terminal
+  try {
+    open_tty("/dev/null");
+    ADD_FAILURE() << "opened /dev/null as a terminal";
+  } catch (const PortUnavailable& e) {
+    EXPECT_EQ(e.os_error(), ENOTTY);
+    EXPECT_NE(std::string(e.what()).find("not a terminal"), std::string::npos) << e.what();
+  }
+  try {
+    Session::open("/dev/pts/no-such-pty");
+    ADD_FAILURE() << "opened a session on a pty that does not exist";
+  } catch (const PortUnavailable& e) {
+    EXPECT_EQ(e.os_error(), ENOENT);
+    EXPECT_NE(e.os_reason().find(std::strerror(ENOENT)), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(open_serial_port("/dev/ttyNOSUCHPORT0"), DeviceError);
+}
+
+TEST(Transport, ABaudRateWithNoSpeedIsInvalidAndLeavesNoDescriptorOpen) {
+  PtyDevice device;
+  const int before = open_descriptors();
+  for (int i = 0; i < 5; ++i) {
+    try {
+      open_tty(device.path(), 12345);
+      ADD_FAILURE() << "a baud rate termios has no speed for was taken";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("12345"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(open_descriptors(), before);  // each attempt once left the pty open behind it
 }
 
 }  // namespace
