@@ -1,5 +1,5 @@
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(headkit_cli_tests test_cli.cpp)
+add_executable(headkit_cli_tests test_cli.cpp test_cli_tool.cpp test_cli_output.cpp)
 target_link_libraries(headkit_cli_tests PRIVATE headkit::host GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(headkit_cli_tests PRIVATE HEADKIT_CLI_PATH="$<TARGET_FILE:headkit_cli>")
 add_dependencies(headkit_cli_tests headkit_cli)

@@ -10,12 +10,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "cli_run.hpp"
 #include "device_process.hpp"
+#include "headkit/device/head_client.hpp"
+#include "headkit/headkit.hpp"
 #include "headkit/shared/version.hpp"
 
 namespace {
@@ -85,15 +88,47 @@ TEST(CliDevice, FixateWithTheHeadPutsThePointAtBothImageCentres) {
   const CliRun r = run("--sim --json fixate 100 -50 1500");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mode"], "moved");
+  EXPECT_EQ(j["device"], "headkit-sim");
   EXPECT_LT(j["reprojection_px"]["left"].get<double>(), 0.5);  // 0.05 deg is ~0.9 px
   EXPECT_LT(j["reprojection_px"]["right"].get<double>(), 0.5);
   for (int a = 0; a < 3; ++a) {
     EXPECT_NEAR(j["axes"][a]["position_deg"].get<double>(), j["target_deg"][a].get<double>(), 0.05);
   }
-  // Without a head it stays the pure computation it was.
+  // Without a head it stays the pure computation it was, and says so.
   const CliRun pure = run("--json fixate 100 -50 1500");
   ASSERT_EQ(pure.exit_code, 0) << pure.err;
   EXPECT_NEAR(nlohmann::json::parse(pure.out)["alt"].get<double>(), j["target_deg"][0].get<double>(), 1e-9);
+  EXPECT_EQ(nlohmann::json::parse(pure.out)["mode"], "computed");
+  const CliRun text = run("--sim fixate 100 -50 1500");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_EQ(text.out.rfind("moved headkit-sim to alt ", 0), 0u) << text.out;
+  EXPECT_EQ(text.out.find("computed"), std::string::npos) << text.out;
+}
+
+// Issue 12: a computed fixate's "within_limits" is what the head itself would say. The
+// CLI's default limits against those headkit-sim reports, over random points either side.
+TEST(CliDevice, AComputedFixatesWithinLimitsIsWhatTheHeadReports) {
+  DeviceProcess sim(DeviceProcess::Kind::sim);
+  auto head = headkit::device::HeadClient::open(sim.port(), 100);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> x(-2500, 2500), y(-2200, 1800), z(600, 2500);
+  int within = 0, beyond = 0;
+  for (int i = 0; i < 24; ++i) {
+    std::ostringstream point;
+    point.precision(17);
+    point << x(rng) << " " << y(rng) << " " << z(rng);
+    const CliRun r = run("--json fixate " + point.str());
+    if (r.exit_code != 0) continue;  // unreachable points are named elsewhere
+    const auto j = nlohmann::json::parse(r.out);
+    const double angles[3] = {j["alt"].get<double>(), j["az_left"].get<double>(), j["az_right"].get<double>()};
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) inside = inside && angles[a] >= head->min_deg(a) && angles[a] <= head->max_deg(a);
+    EXPECT_EQ(j["within_limits"].get<bool>(), inside) << point.str();
+    (inside ? within : beyond) += 1;
+  }
+  EXPECT_GT(within, 2);  // both answers were tried
+  EXPECT_GT(beyond, 2);
 }
 
 TEST(CliDevice, FixateALabPointFromTheRobotsLocation) {
@@ -225,6 +260,27 @@ TEST(CliDevice, TelemetryWritesCsvAndJsonLinesAtTheRequestedRate) {
   EXPECT_NE(r.exit_code, 0);
 }
 
+// Issue 12: --seconds 0.25 recorded to the next 100 ms (0.3 s). The frames kept span S to
+// within one telemetry period, at rates whose periods divide S and do not.
+TEST(CliDevice, TelemetryRecordsExactlyTheSecondsAsked) {
+  for (const auto& [rate_hz, seconds] : {std::pair<int, double>{100, 0.25}, {200, 0.25}, {60, 0.37}, {500, 0.13}}) {
+    std::ostringstream args;
+    args << "--sim telemetry --format csv --rate " << rate_hz << " --seconds " << seconds;
+    const CliRun r = run(args.str());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::istringstream lines(r.out);
+    std::string line;
+    std::getline(lines, line);  // the header
+    std::vector<double> stamps_us;
+    while (std::getline(lines, line)) stamps_us.push_back(std::stod(line.substr(0, line.find(','))));
+    ASSERT_GE(stamps_us.size(), 2u) << r.out;
+    const double period_s = 1.0 / rate_hz, span_s = (stamps_us.back() - stamps_us.front()) * 1e-6;
+    EXPECT_LE(span_s, seconds) << args.str();
+    EXPECT_GE(span_s, seconds - period_s - 0.002) << args.str();  // 2 ms: the clock sync's jitter
+    EXPECT_NE(r.err.find(std::to_string(stamps_us.size()) + " frames"), std::string::npos) << r.err;
+  }
+}
+
 TEST(CliDevice, TrackFollowsPointsFromStdinAndEndsOnTheLast) {
   const std::string input = ::testing::TempDir() + "/headkit_track_" + std::to_string(getpid()) + ".txt";
   {
@@ -239,6 +295,16 @@ TEST(CliDevice, TrackFollowsPointsFromStdinAndEndsOnTheLast) {
   const auto a = nlohmann::json::parse(aim.out);
   EXPECT_NEAR(j["final"][0]["position_deg"].get<double>(), a["alt"].get<double>(), 0.05);
   EXPECT_NEAR(j["final"][1]["position_deg"].get<double>(), a["az_left"].get<double>(), 0.05);
+  // The text says where it came to rest too.
+  r = run("--sim track < " + input);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("followed 51 targets; at rest at alt ", 0), 0u) << r.out;
+  std::istringstream text(r.out.substr(r.out.find("alt ")));
+  std::string word;
+  double alt = 0, az_left = 0;
+  text >> word >> alt >> word >> az_left;
+  EXPECT_NEAR(alt, a["alt"].get<double>(), 0.05) << r.out;
+  EXPECT_NEAR(az_left, a["az_left"].get<double>(), 0.05) << r.out;
   {
     std::ofstream out(input);
     out << "0 -50 1500\n4 five 6\n";
@@ -327,6 +393,27 @@ TEST(CliDevice, SessionPrintsFixationsGazeHoldAndStereo) {
     EXPECT_GE(run["telemetry_latency_ms"]["worst"].get<double>(), run["telemetry_latency_ms"]["median"].get<double>());
   }
   EXPECT_NEAR(j["gaze_hold"]["peak_flange_rate_dps"].get<double>(), 100.0, 0.5);
+  // Where the sway starts and ends: whole cycles end where they start, at rest at one end
+  // of the swing, and the origin stays in a box centred on INIT's FLANGE: 500 mm/s peak
+  // along (1, 0.3, 0.5) at 1 Hz is 500 / pi = 159 mm of travel.
+  const auto& sway = j["gaze_hold"]["sway"];
+  const headkit::RobotConfig init;
+  const Eigen::Vector3d direction = Eigen::Vector3d(1, 0.3, 0.5).normalized();
+  const double travel_mm = 500 / M_PI;
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(sway["start_flange_loc"][k].get<double>(), sway["end_flange_loc"][k].get<double>(), 1e-6) << k;
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double lo = sway["extent_lab_mm"]["min"][k].get<double>(), hi = sway["extent_lab_mm"]["max"][k].get<double>();
+    const int i = static_cast<int>(k);
+    EXPECT_NEAR(hi - lo, travel_mm * direction[i], 0.01) << k;
+    EXPECT_NEAR((hi + lo) / 2, init.flange_in_lab().translation()[i], 0.01) << k;
+    EXPECT_NEAR(sway["start_flange_loc"][k].get<double>(), lo, 1e-6) << k;  // it starts at the low end
+  }
+  const CliRun text = run("--sim session --sway-seconds 0.5");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("from FLANGE at ("), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("its origin within x "), std::string::npos) << text.out;
   EXPECT_LT(j["after_hold"]["triangulation_error_mm"].get<double>(), 3.0);
 }
 

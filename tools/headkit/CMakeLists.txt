@@ -24,8 +24,17 @@ target_include_directories(headkit_servo_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(headkit_servo_tools PUBLIC headkit::host headkit_plant headkit_firmware)
 headkit_strict(headkit_servo_tools)
 
-add_executable(headkit_cli main.cpp output.cpp commands_kinematics.cpp commands_vision.cpp command_demo.cpp
-               commands_device.cpp commands_stream.cpp command_flash.cpp command_session.cpp command_tune.cpp)
+# One file a command (commands/), and what several share: the options they parse alike
+# (options.cpp), the results and head reports they print alike, the head they talk to.
+set(headkit_command_sources commands/bench_servo.cpp commands/campos.cpp commands/campos_angles.cpp
+    commands/commands.cpp commands/demo.cpp commands/disable.cpp commands/enable.cpp commands/fixate.cpp
+    commands/fk.cpp commands/flange.cpp commands/flash.cpp commands/loc2tool.cpp commands/look.cpp
+    commands/move.cpp commands/ports.cpp commands/project.cpp commands/session.cpp commands/status.cpp
+    commands/stereo.cpp commands/stop.cpp commands/telemetry.cpp commands/tool2loc.cpp commands/track.cpp
+    commands/tune.cpp)
+add_executable(headkit_cli main.cpp output.cpp options.cpp results.cpp default_limits.cpp head_link.cpp
+               head_report.cpp motor_command.cpp ${headkit_command_sources})
+target_include_directories(headkit_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(headkit_cli PROPERTIES OUTPUT_NAME headkit)
 target_link_libraries(headkit_cli PRIVATE headkit::host headkit_device_process headkit_vision_session headkit_servo_tools
                       CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "command.hpp"
+#include "commands/commands.hpp"
 #include "headkit/error.hpp"
 #include "headkit/shared/version.hpp"
 
@@ -97,14 +97,7 @@ int main(int argc, char** argv) {
   port->excludes(sim)->excludes(qemu);
   sim->excludes(qemu);
 
-  headkit::cli::add_kinematics_commands(app, ctx);
-  headkit::cli::add_vision_commands(app, ctx);
-  headkit::cli::add_demo_command(app, ctx);
-  headkit::cli::add_device_commands(app, ctx);
-  headkit::cli::add_stream_commands(app, ctx);
-  headkit::cli::add_flash_command(app, ctx);
-  headkit::cli::add_session_command(app, ctx);
-  headkit::cli::add_tune_command(app, ctx);
+  headkit::cli::add_commands(app, ctx);
 
   require_strict_numbers(app);
   // CLI11 takes "-inf" for an option and then misses an argument: name the real fault.

@@ -4,7 +4,8 @@
 #include <sstream>
 
 #include "axis_tuning.hpp"
-#include "command.hpp"
+#include "commands/commands.hpp"
+#include "head_link.hpp"
 #include "headkit/protocol/units.hpp"
 
 namespace headkit::cli {

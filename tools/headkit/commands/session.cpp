@@ -1,0 +1,163 @@
+// session: the README's main job (vision_session.hpp runs it; this prints it). On the
+// head given by --port / --sim / --qemu, or, with none, on the embedded default: the QEMU
+// image when qemu-system-arm is here, else the native simulator.
+#include <sstream>
+
+#include "commands/commands.hpp"
+#include "device_process.hpp"
+#include "head_link.hpp"
+#include "vision_session.hpp"
+
+namespace headkit::cli {
+namespace {
+
+// Telemetry at 500 Hz: QEMU's UART model writes the pty a byte at a time, and at 1 kHz
+// (46 kB/s) its main loop falls behind now and then, which delays the setpoints it
+// receives too and, through the clock sync, the gaze; 500 Hz still gives a frame every
+// 2 ms to measure the gaze with.
+constexpr uint16_t kSessionTelemetryHz = 500;
+// How finely the sway is sampled for its extent.
+constexpr double kSwaySampling_s = 0.001;
+
+// Where FLANGE goes while the arm sways: its location (VAL's X Y Z O A T with TOOL =
+// FLANGE) where the sway starts and ends, and the box its origin stays in (LAB).
+struct SwayExtent {
+  ValLocation start, end;
+  Eigen::Vector3d min_lab_mm, max_lab_mm;
+};
+
+struct SessionResult {
+  std::string device;
+  VisionSessionOptions options;
+  VisionSessionReport report;
+  SwayExtent sway;
+};
+
+ValLocation flange_location(const Pose<Lab, Flange>& flange) { return location_of(Pose<Lab, Tool>(flange.transform())); }
+
+SwayExtent sway_extent(const VisionSessionOptions& o) {
+  SwayExtent e{flange_location(o.sway.at(0).pose), flange_location(o.sway.at(o.sway_seconds).pose),
+               o.sway.at(0).pose.translation(), o.sway.at(0).pose.translation()};
+  for (double t = 0; t <= o.sway_seconds; t += kSwaySampling_s) {
+    const Eigen::Vector3d p = o.sway.at(t).pose.translation();
+    e.min_lab_mm = e.min_lab_mm.cwiseMin(p);
+    e.max_lab_mm = e.max_lab_mm.cwiseMax(p);
+  }
+  return e;
+}
+
+SessionResult run(const Context& ctx, const VisionSessionOptions& options) {
+  Context on = ctx;
+  if (!on.device()) {
+    // No head named: the embedded default.
+    on.qemu = DeviceProcess::available(DeviceProcess::Kind::qemu);
+    on.sim = !on.qemu;
+  }
+  auto head = connect_head(on, kSessionTelemetryHz);
+  const std::string device = connected_head_description(on);
+  return {device, options, run_vision_session(*head, options), sway_extent(options)};
+}
+
+Json location_json(const ValLocation& loc) { return loc.to_degrees(); }
+
+Json fixation_json(const FixationFigure& f) {
+  return {{"target_lab_mm", vector_json(Eigen::VectorXd(f.target_lab_mm))},
+          {"target_deg", f.target_deg},
+          {"reached_deg", f.reached_deg},
+          {"settle_ms", f.settle_ms},
+          {"reprojection_px", {{"left", f.left_px}, {"right", f.right_px}}},
+          {"triangulated_lab_mm", vector_json(Eigen::VectorXd(f.triangulated_lab_mm))},
+          {"triangulation_error_mm", f.triangulation_error_mm},
+          {"depth_sd_mm", f.depth_sd_mm}};
+}
+
+Json hold_json(const GazeHoldFigure& h) {
+  return {{"feed_forward", h.feed_forward},
+          {"worst_px", {{"left", h.worst_left_px}, {"right", h.worst_right_px}}},
+          {"rms_px", {{"left", h.rms_left_px}, {"right", h.rms_right_px}}},
+          {"frames", h.frames},
+          {"telemetry_latency_ms", {{"median", h.telemetry_latency_median_ms}, {"worst", h.telemetry_latency_worst_ms}}}};
+}
+
+Json to_json(const SessionResult& s) {
+  const VisionSessionReport& r = s.report;
+  Json fixations = Json::array(), holds = Json::array();
+  for (const auto& f : r.fixations) fixations.push_back(fixation_json(f));
+  for (const auto& h : r.holds) holds.push_back(hold_json(h));
+  return {{"device", s.device},
+          {"location", location_json(r.location)},
+          {"fixations", fixations},
+          {"gaze_hold",
+           {{"target_lab_mm", vector_json(Eigen::VectorXd(r.held_target_lab_mm))},
+            {"sway_seconds", s.options.sway_seconds},
+            {"stream_hz", s.options.stream_hz},
+            {"peak_flange_speed_mm_s", r.peak_flange_speed_mm_s},
+            {"peak_flange_rate_dps", r.peak_flange_rate_dps},
+            {"sway",
+             {{"start_flange_loc", location_json(s.sway.start)},
+              {"end_flange_loc", location_json(s.sway.end)},
+              {"extent_lab_mm",
+               {{"min", vector_json(Eigen::VectorXd(s.sway.min_lab_mm))},
+                {"max", vector_json(Eigen::VectorXd(s.sway.max_lab_mm))}}}}},
+            {"runs", holds}}},
+          {"after_hold", fixation_json(r.after_hold)}};
+}
+
+std::string fixation_line(const FixationFigure& f) {
+  const Eigen::Vector3d& t = f.target_lab_mm;
+  return "  (" + column(fixed(t.x(), 0), 5) + ", " + column(fixed(t.y(), 0), 5) + ", " + column(fixed(t.z(), 0), 5) +
+         ")  " + column(fixed(f.target_deg[0], 2), 7) + " " + column(fixed(f.target_deg[1], 2), 7) + " " +
+         column(fixed(f.target_deg[2], 2), 7) + "  " + column(fixed(f.settle_ms, 1), 7) + "  " +
+         column(fixed(f.left_px, 3), 6) + "  " + column(fixed(f.right_px, 3), 6) + "  " +
+         column(fixed(f.triangulation_error_mm, 2), 9) + "  " + column(fixed(f.depth_sd_mm, 2), 8) + "\n";
+}
+
+std::string location_text(const ValLocation& loc) {
+  const auto v = loc.to_degrees();
+  return "(" + fixed(v[0], 1) + ", " + fixed(v[1], 1) + ", " + fixed(v[2], 1) + " mm; " + fixed(v[3], 1) + ", " +
+         fixed(v[4], 1) + ", " + fixed(v[5], 1) + " deg)";
+}
+
+std::string to_text(const SessionResult& s) {
+  const VisionSessionReport& r = s.report;
+  std::ostringstream text;
+  text << "headkit session on " << s.device << "\nthe simulated PUMA at " << r.location << "\n\n"
+       << "1. fixations (saccade settle to 0.05 deg; px: the point's distance from each image centre;\n"
+       << "   error: triangulated back from the two images, pixels rounded to 1/16 px, vs the true point)\n"
+       << "  LAB target (mm)        alt    az_L    az_R (deg)  settle ms  left px  right px  error mm  depth sd mm\n";
+  for (const auto& f : r.fixations) text << fixation_line(f);
+  const Eigen::Vector3d& held = r.held_target_lab_mm;
+  text << "\n2. gaze held on (" << fixed(held.x(), 0) << ", " << fixed(held.y(), 0) << ", " << fixed(held.z(), 0)
+       << ") while FLANGE sways for " << fixed(s.options.sway_seconds, 1) << " s (peaks "
+       << fixed(r.peak_flange_speed_mm_s, 0) << " mm/s, " << fixed(r.peak_flange_rate_dps, 0) << " deg/s),\n"
+       << "   from FLANGE at " << location_text(s.sway.start) << " to " << location_text(s.sway.end) << ",\n"
+       << "   its origin within x " << fixed(s.sway.min_lab_mm.x(), 1) << ".." << fixed(s.sway.max_lab_mm.x(), 1) << ", y "
+       << fixed(s.sway.min_lab_mm.y(), 1) << ".." << fixed(s.sway.max_lab_mm.y(), 1) << ", z "
+       << fixed(s.sway.min_lab_mm.z(), 1) << ".." << fixed(s.sway.max_lab_mm.z(), 1) << " mm (LAB);\n"
+       << "   targets streamed at " << fixed(s.options.stream_hz, 0) << " Hz:\n";
+  for (const auto& h : r.holds) {
+    text << "  " << column(h.feed_forward ? "with gaze-Jacobian feed-forward:" : "positions only (no feed-forward):", -34)
+         << " worst " << column(fixed(h.worst_left_px, 2), 6) << " px (left) " << column(fixed(h.worst_right_px, 2), 6)
+         << " px (right), RMS " << column(fixed(h.rms_left_px, 2), 6) << " / " << column(fixed(h.rms_right_px, 2), 6)
+         << " px, " << h.frames << " frames (telemetry " << fixed(h.telemetry_latency_median_ms, 1) << " ms late, worst "
+         << fixed(h.telemetry_latency_worst_ms, 1) << ")\n";
+  }
+  text << "\n3. the held point triangulated after the sway:\n" << fixation_line(r.after_hold);
+  return text.str();
+}
+
+}  // namespace
+
+void add_session_command(CLI::App& app, Context& ctx) {
+  auto options = std::make_shared<VisionSessionOptions>();
+  auto* cmd = app.add_subcommand(
+      "session", "the main job: fixate LAB points, hold a point while the arm sways, triangulate; on the simulated "
+                 "head (QEMU image, else headkit-sim) unless --port / --sim / --qemu says otherwise");
+  cmd->add_option("--sway-seconds", options->sway_seconds, "how long the arm sways (whole cycles of 1 s)")
+      ->check(CLI::Range(0.5, 30.0));
+  cmd->add_option("--stream-hz", options->stream_hz, "pursuit targets per second while the arm sways")
+      ->check(CLI::Range(20.0, 1000.0));
+  cmd->callback([&ctx, options] { ctx.print(run(ctx, *options)); });
+}
+
+}  // namespace headkit::cli

@@ -1,0 +1,43 @@
+#include "head_link.hpp"
+
+#include "device_process.hpp"
+#include "headkit/error.hpp"
+
+namespace headkit::cli {
+namespace {
+
+std::unique_ptr<DeviceProcess>& started_device() {
+  static std::unique_ptr<DeviceProcess> device;
+  return device;
+}
+
+}  // namespace
+
+std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz) {
+  std::string port = ctx.port;
+  if (ctx.sim || ctx.qemu) {
+    auto& device = started_device();
+    if (!device) device = std::make_unique<DeviceProcess>(ctx.sim ? DeviceProcess::Kind::sim : DeviceProcess::Kind::qemu);
+    port = device->port();
+  }
+  if (port.empty()) {
+    throw InvalidArgument("this command talks to the head: give --port P (a serial port or pty), or --sim / --qemu");
+  }
+  return device::HeadClient::open(port, telemetry_hz);
+}
+
+std::string connected_head_description(const Context& ctx) {
+  const auto& device = started_device();
+  return device ? device->description() : "the head on " + ctx.port;
+}
+
+void enable_if_disabled(device::HeadClient& head) {
+  for (const auto& a : head.status().axes) {
+    if (a.state == protocol::AxisState::disabled) {
+      head.enable();
+      return;
+    }
+  }
+}
+
+}  // namespace headkit::cli

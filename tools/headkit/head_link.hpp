@@ -1,0 +1,22 @@
+// The head a device command talks to: the port --port names, or the simulated head --sim
+// / --qemu started (once per process, kept until it exits, so one command's effects are
+// there for the rest of it).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "headkit/device/head_client.hpp"
+
+namespace headkit::cli {
+
+// InvalidArgument naming --port / --sim / --qemu when the context names no head.
+std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz);
+// What connect_head() talks to, in words (the simulator started, or the port).
+std::string connected_head_description(const Context& ctx);
+// The commands that move the head switch a disabled one on first.
+void enable_if_disabled(device::HeadClient& head);
+
+}  // namespace headkit::cli
