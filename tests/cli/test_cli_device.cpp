@@ -260,8 +260,10 @@ TEST(CliDevice, TelemetryWritesCsvAndJsonLinesAtTheRequestedRate) {
   EXPECT_NE(r.exit_code, 0);
 }
 
-// Issue 12: --seconds 0.25 recorded to the next 100 ms (0.3 s). The frames kept span S to
-// within one telemetry period, at rates whose periods divide S and do not.
+// Issue 12: --seconds 0.25 recorded to the next 100 ms (0.3 s). Now the frames kept are
+// those stamped in the S seconds: each stands for one telemetry period, so together they
+// cover S to within one period, and the first and last are less than S apart. At rates
+// whose periods divide S and do not.
 TEST(CliDevice, TelemetryRecordsExactlyTheSecondsAsked) {
   for (const auto& [rate_hz, seconds] : {std::pair<int, double>{100, 0.25}, {200, 0.25}, {60, 0.37}, {500, 0.13}}) {
     std::ostringstream args;
@@ -274,9 +276,9 @@ TEST(CliDevice, TelemetryRecordsExactlyTheSecondsAsked) {
     std::vector<double> stamps_us;
     while (std::getline(lines, line)) stamps_us.push_back(std::stod(line.substr(0, line.find(','))));
     ASSERT_GE(stamps_us.size(), 2u) << r.out;
-    const double period_s = 1.0 / rate_hz, span_s = (stamps_us.back() - stamps_us.front()) * 1e-6;
-    EXPECT_LE(span_s, seconds) << args.str();
-    EXPECT_GE(span_s, seconds - period_s - 0.002) << args.str();  // 2 ms: the clock sync's jitter
+    const double period_s = 1.0 / rate_hz, slack_s = 0.002;  // the clock sync's jitter
+    EXPECT_LT((stamps_us.back() - stamps_us.front()) * 1e-6, seconds + slack_s) << args.str();
+    EXPECT_NEAR(static_cast<double>(stamps_us.size()) * period_s, seconds, period_s + slack_s) << args.str();
     EXPECT_NE(r.err.find(std::to_string(stamps_us.size()) + " frames"), std::string::npos) << r.err;
   }
 }
