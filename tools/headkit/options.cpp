@@ -15,6 +15,10 @@ void add_eye_positional(CLI::App* cmd, std::string& eye) {
   cmd->add_option("eye", eye, "left or right")->required()->check(CLI::IsMember(kEyeNames));
 }
 
+void add_eye_option(CLI::App* cmd, std::string& eye, const std::string& help) {
+  cmd->add_option("--eye", eye, help)->check(CLI::IsMember(kEyeNames));
+}
+
 Eye eye_named(const std::string& name) { return name == "left" ? Eye::left : Eye::right; }
 
 void LocationArgs::add_positionals(CLI::App* cmd) {

@@ -16,7 +16,9 @@ namespace headkit::cli {
 
 // `left` or `right` as a required positional, checked by CLI11.
 void add_eye_positional(CLI::App* cmd, std::string& eye);
-Eye eye_named(const std::string& name);  // of a name add_eye_positional accepted
+// --eye left|right, with the commands' own help (the default is the variable's value).
+void add_eye_option(CLI::App* cmd, std::string& eye, const std::string& help);
+Eye eye_named(const std::string& name);  // of a name add_eye_positional / add_eye_option accepted
 
 // X Y Z O A T as six named positionals, so a bad one is named in the error.
 struct LocationArgs {

@@ -1,5 +1,5 @@
-// Every subcommand registers itself on the app: one file each in this folder (tune's in
-// command_tune.cpp). main.cpp calls add_commands().
+// Every subcommand registers itself on the app: one file each in this folder. main.cpp
+// calls add_commands().
 #pragma once
 
 #include <CLI/CLI.hpp>

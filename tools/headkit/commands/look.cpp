@@ -40,7 +40,7 @@ void add_look_command(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("look", "centre pixel PX PY (physical x_hat, y_hat) in one eye, and wait");
   cmd->add_option("PX", options->x_px, "x_hat, px")->required();
   cmd->add_option("PY", options->y_px, "y_hat, px")->required();
-  cmd->add_option("--eye", options->eye, "left | right")->check(CLI::IsMember({"left", "right"}));
+  add_eye_option(cmd, options->eye, "left | right");
   cmd->callback([&ctx, options] { ctx.print(run(ctx, *options)); });
 }
 

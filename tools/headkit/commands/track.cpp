@@ -94,7 +94,7 @@ void add_track_command(CLI::App& app, Context& ctx) {
       "track", "follow targets streamed on stdin, one per line: FLANGE points X Y Z (mm), or with --pixels "
                "PX PY in one eye; prints how many and where the axes came to rest");
   cmd->add_flag("--pixels", options->pixels, "the lines are pixels (x_hat y_hat) to centre in --eye");
-  cmd->add_option("--eye", options->eye, "left | right (with --pixels)")->check(CLI::IsMember({"left", "right"}));
+  add_eye_option(cmd, options->eye, "left | right (with --pixels)");
   cmd->callback([&ctx, options] { ctx.print(run(ctx, *options)); });
 }
 
