@@ -10,7 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HeadkitWarnings)
 
-# A cross build (the ARM preset) builds only the freestanding parts: shared/ now,
+# A cross build (the arm-* presets) builds only the freestanding parts: shared/ now,
 # protocol/ and firmware/ as they arrive. The host library, CLI and tests need an OS.
 if(CMAKE_CROSSCOMPILING)
   set(HEADKIT_HOST_BUILD OFF)
@@ -41,6 +41,16 @@ if(HEADKIT_HOST_BUILD)
   endif()
   add_subdirectory(tools)
   include(HeadkitPackage)
+  # The Cortex-M4 head image the device tests run under QEMU: the arm-cortex-m4 preset's
+  # (CMakePresets.json; tools/test.sh builds it first). Another build's image: -D or the
+  # environment variable of the same name when the tests run.
+  set(HEADKIT_QEMU_IMAGE "${PROJECT_SOURCE_DIR}/build/arm-cortex-m4/boards/qemu-an386/headkit_head_qemu.elf"
+      CACHE FILEPATH "The QEMU head image the device tests run (the arm-cortex-m4 preset's build)")
+  # The protocol's libFuzzer target (the fuzz preset, clang; tests/fuzz/run_fuzz.sh).
+  option(HEADKIT_BUILD_FUZZ "Build the protocol fuzz target (needs clang's -fsanitize=fuzzer)" OFF)
+  if(HEADKIT_BUILD_FUZZ)
+    add_subdirectory(tests/fuzz)
+  endif()
   if(HEADKIT_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

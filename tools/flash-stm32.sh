@@ -3,11 +3,11 @@
 # Writes the head controller image to an STM32F405 through an ST-LINK probe, verifies it
 # and resets the board: with openocd (Debian: openocd) when installed, else st-flash
 # (Debian: stlink-tools) with the .bin beside the .elf. Default image:
-# build/arm-cortex-m4/boards/stm32f405/headkit_head_stm32f405.elf (cmake --preset arm).
+# build/arm-cortex-m4/boards/stm32f405/headkit_head_stm32f405.elf (the arm-cortex-m4 preset).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 elf=${1:-$root/build/arm-cortex-m4/boards/stm32f405/headkit_head_stm32f405.elf}
-[[ -f "$elf" ]] || { echo "flash-stm32: no image at $elf (build it: cmake --preset arm -B build/arm-cortex-m4 && cmake --build build/arm-cortex-m4)" >&2; exit 2; }
+[[ -f "$elf" ]] || { echo "flash-stm32: no image at $elf (build it: cmake --preset arm-cortex-m4 && cmake --build --preset arm-cortex-m4)" >&2; exit 2; }
 if command -v openocd >/dev/null; then
   log=$(mktemp)
   trap 'rm -f "$log"' EXIT

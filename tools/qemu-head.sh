@@ -3,7 +3,7 @@
 # Runs the head controller's Cortex-M4 image (boards/qemu-an386, with the plant models
 # inside) under qemu-system-arm -M mps2-an386, its UART on a pseudo-terminal. The first
 # line printed is `port: /dev/pts/N`, as headkit-sim prints; then it runs until killed.
-# Without IMAGE it brings build/arm-cortex-m4's image up to date (an incremental build)
+# Without IMAGE it brings the arm-cortex-m4 preset's image (build/arm-cortex-m4) up to date (an incremental build)
 # and runs that.
 # Plain, QEMU runs the image in real time. --icount adds -icount shift=0: virtual time then
 # counts instructions (1 ns each), so the firmware's loop timing in its stats reads as
@@ -21,10 +21,10 @@ if [[ $# -gt 0 ]]; then
   [[ -f "$image" ]] || { echo "qemu-head: no image at $image" >&2; exit 2; }
 else
   if [[ ! -f "$root/build/arm-cortex-m4/CMakeCache.txt" ]]; then
-    (cd "$root" && cmake --preset arm -B build/arm-cortex-m4 -DHEADKIT_ARM_CPU=cortex-m4 >&2)
+    (cd "$root" && cmake --preset arm-cortex-m4 >&2)
   fi
-  cmake --build "$root/build/arm-cortex-m4" --target headkit_head_qemu -j"$(nproc)" >/dev/null ||
-    { echo "qemu-head: building the image failed (cmake --build build/arm-cortex-m4)" >&2; exit 1; }
+  (cd "$root" && cmake --build --preset arm-cortex-m4 --target headkit_head_qemu -j"$(nproc)" >/dev/null) ||
+    { echo "qemu-head: building the image failed (cmake --build --preset arm-cortex-m4)" >&2; exit 1; }
 fi
 command -v qemu-system-arm >/dev/null || { echo "qemu-head: qemu-system-arm is not installed" >&2; exit 2; }
 

@@ -11,6 +11,6 @@ bash tools/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j"$(nproc)" >/dev/null
 # The Cortex-M4 images (the QEMU head the session runs on).
-cmake --preset arm -B build/arm-cortex-m4 -DHEADKIT_ARM_CPU=cortex-m4 >/dev/null
-cmake --build build/arm-cortex-m4 -j"$(nproc)" >/dev/null
+cmake --preset arm-cortex-m4 >/dev/null
+cmake --build --preset arm-cortex-m4 -j"$(nproc)" >/dev/null
 exec build/release/tools/headkit/headkit session "$@"

@@ -17,8 +17,8 @@ jobs=$(nproc)
 bash tools/install-deps.sh
 
 echo "== Cortex-M4 cross build (QEMU head image, STM32F405 image)"
-cmake --preset arm -B build/arm-cortex-m4 -DHEADKIT_ARM_CPU=cortex-m4 >/dev/null
-cmake --build build/arm-cortex-m4 -j"$jobs" | grep 'stm32f405 image' || true
+cmake --preset arm-cortex-m4 >/dev/null
+cmake --build --preset arm-cortex-m4 -j"$jobs" | grep 'stm32f405 image' || true
 test -f build/arm-cortex-m4/boards/qemu-an386/headkit_head_qemu.elf
 test -f build/arm-cortex-m4/boards/stm32f405/headkit_head_stm32f405.bin
 export HEADKIT_REQUIRE_QEMU=1  # the device tests may not skip the QEMU half here
@@ -34,12 +34,12 @@ cmake --build --preset asan -j"$jobs" >/dev/null
 ctest --preset asan -j"$jobs"
 
 echo "== protocol fuzzing (libFuzzer + ASan + UBSan, 60 s over the committed corpus)"
-bash tests/fuzz/run_fuzz.sh "$PWD" build/fuzz 60
+bash tests/fuzz/run_fuzz.sh 60
 
 echo "== Cortex-M3 and M0+ cross builds of the freestanding code"
 for cpu in cortex-m3 cortex-m0plus; do
-  cmake --preset arm -B "build/arm-$cpu" -DHEADKIT_ARM_CPU="$cpu" >/dev/null
-  cmake --build "build/arm-$cpu" -j"$jobs" >/dev/null
+  cmake --preset "arm-$cpu" >/dev/null
+  cmake --build --preset "arm-$cpu" -j"$jobs" >/dev/null
   echo "  $cpu: ok"
 done
 timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial stdio -icount shift=0 \

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# usage: run_fuzz.sh SOURCE_DIR WORK_DIR SECONDS
-# Builds the protocol fuzz target with clang (libFuzzer + ASan + UBSan) and runs it for a
-# bounded time over a copy of the committed corpus. Fails on any crash or sanitizer report.
+# usage: tests/fuzz/run_fuzz.sh [SECONDS]
+# Builds the protocol fuzz target with the fuzz preset (clang, libFuzzer + ASan + UBSan, in
+# build/fuzz) and runs it for a bounded time (default 60 s) over a copy of the committed
+# corpus. Fails on any crash or sanitizer report.
 set -euo pipefail
-src=$1 work=$2 seconds=${3:-60}
+cd "$(dirname "$0")/../.."
+seconds=${1:-60}
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j"$(nproc)" >/dev/null
+work=build/fuzz/run
+rm -rf "$work/corpus"
 mkdir -p "$work/corpus"
-cp "$src"/tests/fuzz/corpus/* "$work/corpus/"
-clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-  -I "$src/protocol/include" "$src/tests/fuzz/fuzz_protocol.cpp" "$src"/protocol/src/{cobs,frame,schema_check}.cpp \
-  -o "$work/fuzz_protocol"
-"$work/fuzz_protocol" -max_total_time="$seconds" -max_len=2048 -print_final_stats=1 "$work/corpus" 2>&1 |
-  tail -15
+cp tests/fuzz/corpus/* "$work/corpus/"
+build/fuzz/tests/fuzz/headkit_fuzz_protocol -max_total_time="$seconds" -max_len=2048 -print_final_stats=1 \
+  "$work/corpus" 2>&1 | tail -15

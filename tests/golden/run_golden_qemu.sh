@@ -13,9 +13,11 @@ if [[ "$corrupt" == "--corrupt" ]]; then
   sed -i '/{"fixate"/ s/{0x[0-9a-f]*u/{0xdeadbeefu/' "$work/golden_expected.inc"
   grep -q '{"fixate".*{0xdeadbeefu' "$work/golden_expected.inc"
 fi
-cmake -S "$src" -B "$work/build" -DCMAKE_TOOLCHAIN_FILE="$src/cmake/toolchain-arm-none-eabi.cmake" \
-  -DCMAKE_BUILD_TYPE=MinSizeRel -DHEADKIT_GOLDEN_EXPECTED="$work/golden_expected.inc" >"$work/configure.log"
-cmake --build "$work/build" --target headkit_golden_m4 headkit_shared -j2 >"$work/build.log"
+# The arm-golden preset (CMakePresets.json): the Cortex-M4 build, in $work/build, with the
+# header just written.
+work=$(cd "$work" && pwd)
+(cd "$src" && HEADKIT_GOLDEN_WORK="$work" cmake --preset arm-golden >"$work/configure.log" &&
+  HEADKIT_GOLDEN_WORK="$work" cmake --build --preset arm-golden -j2 >"$work/build.log")
 
 # shared/ must need nothing from a C library, libm or an OS: only compiler helpers.
 undefined=$(arm-none-eabi-nm -u "$work/build/shared/libheadkit_shared.a" | awk 'NF == 2 {print $2}' | sort -u |

@@ -4,9 +4,7 @@ headkit_strict(headkit_integration_tests)
 gtest_discover_tests(headkit_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
 # Against the firmware in other processes: headkit-sim, and the Cortex-M4 image under QEMU
-# (HEADKIT_QEMU_IMAGE: by default the arm preset's build in build/arm-cortex-m4).
-set(HEADKIT_QEMU_IMAGE "${PROJECT_SOURCE_DIR}/build/arm-cortex-m4/boards/qemu-an386/headkit_head_qemu.elf"
-    CACHE FILEPATH "The QEMU head image the device integration tests run")
+# (HEADKIT_QEMU_IMAGE, set in the top-level CMakeLists.txt: the arm-cortex-m4 preset's image).
 add_executable(headkit_device_tests test_head_devices.cpp test_vision_session.cpp test_noisy_link.cpp)
 target_link_libraries(headkit_device_tests PRIVATE headkit::host headkit_device_process headkit_vision_session
                       GTest::gtest_main)

@@ -33,7 +33,7 @@ class HeadDevice : public testing::TestWithParam<DeviceProcess::Kind> {
   void SetUp() override {
     if (GetParam() == DeviceProcess::Kind::qemu && !(qemu_image_present() && DeviceProcess::available(GetParam()))) {
       if (std::getenv("HEADKIT_REQUIRE_QEMU")) FAIL() << "HEADKIT_REQUIRE_QEMU is set but the QEMU image cannot run";
-      GTEST_SKIP() << "no QEMU image (set HEADKIT_QEMU_IMAGE, build it with the arm preset)";
+      GTEST_SKIP() << "no QEMU image (set HEADKIT_QEMU_IMAGE, build it with the arm-cortex-m4 preset)";
     }
     device_ = std::make_unique<DeviceProcess>(GetParam());
   }

@@ -48,7 +48,7 @@ void add_flash_command(CLI::App& app, Context& ctx) {
     const std::string image = args->image.empty() ? default_image() : args->image;
     if (access(image.c_str(), R_OK) != 0) {
       throw InvalidArgument("no firmware image at " + image +
-                            " (build it: cmake --preset arm -B build/arm-cortex-m4 && cmake --build build/arm-cortex-m4)");
+                            " (build it: cmake --preset arm-cortex-m4 && cmake --build --preset arm-cortex-m4)");
     }
     std::string command, tool;
     if (on_path("openocd")) {

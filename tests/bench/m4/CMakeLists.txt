@@ -7,7 +7,7 @@ target_compile_options(headkit_m4_cost PRIVATE -fno-math-errno)
 headkit_strict(headkit_m4_cost)
 headkit_qemu_an386_executable(headkit_m4_cost)
 
-# `cmake --build build/arm --target size_report`: arm-none-eabi-size of shared/ and the size
+# `cmake --build --preset arm-cortex-m4 --target size_report`: arm-none-eabi-size of shared/ and the size
 # of each function as linked in the cost image.
 add_custom_target(size_report
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/arm-size-report.sh $<TARGET_FILE:headkit_shared> $<TARGET_FILE:headkit_m4_cost>
