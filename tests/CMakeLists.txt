@@ -9,6 +9,14 @@ add_subdirectory(integration)
 add_subdirectory(servo)
 add_subdirectory(compile_fail)
 add_subdirectory(consumer)
+
+# The dependency rule between the layers (docs/architecture.md), on every #include, and
+# the check's own proof that it finds each kind of breach.
+find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layers.include_rule COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+         ${PROJECT_SOURCE_DIR})
+add_test(NAME layers.check_finds_breaches COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+         --self-test)
 if(TARGET headkit_python)
   add_subdirectory(python)
 endif()
