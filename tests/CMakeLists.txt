@@ -17,6 +17,9 @@ add_test(NAME layers.include_rule COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE
          ${PROJECT_SOURCE_DIR})
 add_test(NAME layers.check_finds_breaches COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
          --self-test)
+# tools/add-spdx.sh and tools/check-spdx.sh on a made-up repository (the tree itself is
+# checked by tools/test.sh).
+add_test(NAME house.spdx_scripts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/house/test_spdx_scripts.sh ${PROJECT_SOURCE_DIR})
 if(TARGET headkit_python)
   add_subdirectory(python)
 endif()
