@@ -1,4 +1,4 @@
-// The gain bounds of firmware/gain_bounds.hpp, as properties: any gains the head accepts
+// The gain bounds of headkit/firmware/gain_bounds.hpp, as properties: any gains the head accepts
 // keep every axis stable on the plant (random gains across the whole accepted region,
 // its corners included: a step each way comes to rest with no fault, within 1.5 deg of its
 // target even at the softest corner with no integrator), and any gain outside them is refused.

@@ -38,7 +38,7 @@ TEST(Aiming, PointStraightAheadOfAnEyeNeedsNoAzimuth) {
 
 TEST(Aiming, TheReportsFormulaOnRawFlangeCoordinatesIsWrong) {
   // Section 10 applied to the point itself instead of relative to the tilt axis misses by
-  // many pixels: the correction in README.md, "Conventions", matters.
+  // many pixels: the correction in docs/conventions.md matters.
   const HeadGeometry h;
   const Intrinsics c;
   const Point<Flange> target(300, 200, 1500);

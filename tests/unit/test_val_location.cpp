@@ -6,7 +6,7 @@ namespace {
 double deg_diff(double a_rad, double b_rad) { return std::abs(rad_to_deg(angle_difference(a_rad, b_rad))); }
 
 // Rz(-90) Ry(90) Rx(-O) Ry(A) Rz(T), straight from the report's definition (section 7,
-// translation leftmost as README.md, "Conventions", corrects), to hold the library against.
+// translation leftmost as docs/conventions.md corrects), to hold the library against.
 Eigen::Matrix4d tool_by_definition(const ValLocation& l) {
   const RigidTransform t = RigidTransform::translate(l.x_mm, l.y_mm, l.z_mm) * RigidTransform::rot_z(-kPi / 2) *
                            RigidTransform::rot_y(kPi / 2) * RigidTransform::rot_x(-l.o_rad) *
@@ -32,7 +32,7 @@ TEST(ValLocation, InitLocationIsTheReportsConstants) {
 }
 
 TEST(ValLocation, OrientationNinetyMinusNinetyZeroIsTheIdentity) {
-  // README.md, "Conventions": (O, A, T) = (90, -90, 0) is the identity rotation, so TOOL at INIT is LAB-aligned.
+  // docs/conventions.md: (O, A, T) = (90, -90, 0) is the identity rotation, so TOOL at INIT is LAB-aligned.
   const Pose<Lab, Tool> tool = tool_in_lab(init_location());
   EXPECT_LT(test::max_abs_diff(tool.rotation(), Eigen::Matrix3d::Identity()), 1e-15);
   EXPECT_LT((tool.translation() - Eigen::Vector3d(650, 190.13, 975)).norm(), 1e-12);
@@ -152,7 +152,7 @@ TEST(ValLocation, RelativeFormRoundTrips) {
 }
 
 TEST(ValLocation, TheReportsSection9TwistFormulaGives180MinusT) {
-  // README.md, "Conventions": the report's T = atan2(D21, D20) comes out as 180 - T. Pin that, so the
+  // docs/conventions.md: the report's T = atan2(D21, D20) comes out as 180 - T. Pin that, so the
   // correction is a checked fact and not a belief.
   auto rng = test::make_rng(16);
   for (int i = 0; i < 1000; ++i) {

@@ -1,5 +1,5 @@
 // Pointing the eyes (report section 10), with the target taken relative to the tilt axis
-// (README.md, "Conventions, and where the report is corrected"). The optic axis of each eye lies in the plane y' = ALT_OFFSET of the frame
+// (docs/conventions.md, "Where the report is corrected"). The optic axis of each eye lies in the plane y' = ALT_OFFSET of the frame
 // rotated by the altitude, and passes through the eye's yaw axis, so a FLANGE point
 // q = p - (EYE_X, NECK, 0) is centred when
 //     h = |(q_y, q_z)|,  alt = atan2(-q_y, q_z) - asin(d / h),  d = -ALT_OFFSET

@@ -8,7 +8,7 @@
 // pins the directions of joints 2 and 3; the other joints turn right-handed about their DH
 // z axes (joint 1 about LAB +Z), and every direction and offset is configurable.
 // The calibration puts the T6 origin 375 mm along the wrist axis and 0.13 mm along LAB Y
-// from the DH wrist frame (no public source gives these; README.md, "Conventions"), and turns the axes to
+// from the DH wrist frame (no public source gives these; docs/conventions.md), and turns the axes to
 // VAL's T6 convention, so that JntAng = 0 gives the report's INIT location exactly.
 #pragma once
 

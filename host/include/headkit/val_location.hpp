@@ -1,5 +1,5 @@
 // VAL locations (X, Y, Z, O, A, T) and the TOOL, T6, NULLTOOL and FLANGE frames (report
-// sections 3, 7 and 9, corrected as README.md, "Conventions", records).
+// sections 3, 7 and 9, corrected as docs/conventions.md records).
 //
 // Absolute location (TOOL in LAB):  Trans(X,Y,Z) Rz(-90) Ry(90) Rx(-O) Ry(A) Rz(T)
 // Relative location (TOOL in T6):   Trans(X,Y,Z)                Rx(-O) Ry(A) Rz(T)

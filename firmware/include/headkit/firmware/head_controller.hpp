@@ -56,7 +56,7 @@ class HeadController {
   // Telemetry frames not sent because the serial port was still busy with earlier bytes.
   uint32_t telemetry_deferred() const { return telemetry_deferred_; }
 
-  // The endpoint's handler interface (protocol/firmware_endpoint.hpp).
+  // The endpoint's handler interface (headkit/protocol/firmware_endpoint.hpp).
   void identify(protocol::Identify& id);
   void stats(protocol::Stats& s);
   void setpoint(const protocol::AxisTargets& t, uint32_t rx_time_us);

@@ -1,6 +1,6 @@
 // A session with a head controller over any Transport: the handshake (identify, schema
 // check, clock sync), commands that block until the firmware acknowledges them (window,
-// retransmission, timeouts: protocol/reliability.hpp), fire-and-forget setpoints, a
+// retransmission, timeouts: headkit/protocol/reliability.hpp), fire-and-forget setpoints, a
 // telemetry subscription, and a clear DeviceLost when the device goes away, after which
 // reconnect() reopens the port and handshakes again. One I/O thread per session.
 #pragma once

@@ -1,7 +1,7 @@
 // Fixed-point elementary functions, integer-only (no libm, no floating point), constexpr,
 // bit-identical on every target. Worst-case errors against long-double references,
 // measured exhaustively over 16-bit inputs and densely at random
-// (tests/unit/test_fixed_math.cpp, table in docs/fixed-point.md):
+// (tests/fixed_accuracy/, table in docs/fixed-point.md):
 //   sin, cos      7.1e-10          (goal 2e-9; Q30 output, LSB 9.3e-10)
 //   atan2         1.45e-9 rad      (goal 5e-9; binary-angle output, LSB 1.46e-9 rad)
 //   asin          1.9e-9 rad       over all of [-1, 1]

@@ -1,6 +1,6 @@
 // The head's geometry in fixed point: what the firmware computes, bit for bit the same on
 // the host (host/ compares it with its double-precision results). Report sections 6, 8,
-// 10 and 4, with the section 10 point taken relative to the tilt axis (README.md, "Conventions").
+// 10 and 4, with the section 10 point taken relative to the tilt axis (docs/conventions.md).
 // Lengths Q15.16 mm, pixels Q15.16 px, angles binary, rotation entries Q1.30.
 #pragma once
 
