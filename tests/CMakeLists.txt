@@ -17,9 +17,10 @@ add_test(NAME layers.include_rule COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE
          ${PROJECT_SOURCE_DIR})
 add_test(NAME layers.check_finds_breaches COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
          --self-test)
-# tools/add-spdx.sh and tools/check-spdx.sh on a made-up repository (the tree itself is
-# checked by tools/test.sh).
+# tools/add-spdx.sh, tools/check-spdx.sh and tools/check-format.sh on made-up repositories
+# (the tree itself is checked by tools/test.sh).
 add_test(NAME house.spdx_scripts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/house/test_spdx_scripts.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME house.format_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/house/test_format_script.sh ${PROJECT_SOURCE_DIR})
 if(TARGET headkit_python)
   add_subdirectory(python)
 endif()

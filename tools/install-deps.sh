@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   qemu-system-arm                         # runs the Cortex-M4 images (golden vectors, costs)
   clang libclang-rt-14-dev                # libFuzzer (with ASan + UBSan) for the protocol fuzz target
+  clang-format clang-tidy                 # the house checks: tools/check-format.sh, tools/run-clang-tidy.sh
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M builds
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python bindings and their tests
 )

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: install what is missing, then
+#   house: every C/C++ file as .clang-format lays it out, every source, script and CMake
+#      file with its SPDX licence line (the layers' include rule is a ctest, in 1 and 2);
 #   0. the Cortex-M4 cross build first (the QEMU head image the device tests run, the
 #      STM32F405 image with its size check);
 #   1. Release build, every GoogleTest suite (the randomised safety property test of the
@@ -9,12 +11,17 @@
 #      protocol's libFuzzer target for a bounded minute;
 #   3. the freestanding parts (shared/, protocol/, firmware/) cross-built for Cortex-M3 and
 #      M0+ too, and the Cortex-M4 cost image run under QEMU (tools/m4-cost.sh prints its
-#      figures).
+#      figures);
+#   4. clang-tidy (.clang-tidy) over the release build's translation units.
 # Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 bash tools/install-deps.sh
+
+echo "== house rules: layout, licence lines"
+bash tools/check-format.sh
+bash tools/check-spdx.sh
 
 echo "== Cortex-M4 cross build (QEMU head image, STM32F405 image)"
 cmake --preset arm-cortex-m4 >/dev/null
@@ -53,5 +60,8 @@ echo "  control tick: $tick"
 # The issue's budget: <= 25 % of a 168 MHz Cortex-M4 at 10 kHz, in instructions.
 share=$(echo "$tick" | awk '{print $NF}')
 (( share <= 250 )) || { echo "the control tick is over its budget: $share permille"; exit 1; }
+
+echo "== clang-tidy over the release build's sources"
+bash tools/run-clang-tidy.sh build/release
 
 echo "all tests passed"
