@@ -5,16 +5,10 @@
 # naming the one file laid out otherwise (and leaves it as it was), --fix rewrites that
 # file only, and the check then passes.
 set -euo pipefail
-src=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-
-cd "$work"
-git init -q .
-mkdir -p tools src
-cp "$src/tools/check-format.sh" tools/
+source "$(dirname "$0")/scratch_repo.sh"
+scratch_repo "$1" check-format.sh
 cp "$src/.clang-format" .
+mkdir -p src
 printf 'int good(int x) { return x + 1; }\n' >src/good.cpp
 printf 'int   bad( int x ){\nreturn x+1;}\n' >src/bad.cpp
 printf 'int   not_cpp( int x ){}\n' >src/notes.txt

@@ -6,15 +6,9 @@
 # each file's comment syntax, keeps a script executable and leaves binary and other files
 # alone; the check then passes, and a second add changes nothing.
 set -euo pipefail
-src=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-
-cd "$work"
-git init -q .
-mkdir -p tools src/sub corpus
-cp "$src"/tools/{spdx-files,add-spdx,check-spdx}.sh tools/
+source "$(dirname "$0")/scratch_repo.sh"
+scratch_repo "$1" spdx-files.sh add-spdx.sh check-spdx.sh
+mkdir -p src/sub corpus
 printf 'int f();\n' >src/a.cpp
 printf '#pragma once\n' >src/sub/b.hpp
 printf '#define V "@V@"\n' >src/v.hpp.in
