@@ -41,7 +41,11 @@ printf '%s\n' "${units[@]}" |
       --extra-arg=-Wno-error --extra-arg=-Wno-unknown-warning-option 2>/dev/null >"$raw" || true
 
 # One line per finding (file:line:col: warning: text [check]), each once, paths relative.
-grep -E '^/.*:[0-9]+:[0-9]+: (warning|error): ' "$raw" | sed "s|^$root/||" | sort -u >"$findings" || true
+# A header is checked with the configuration of the translation unit that includes it, so
+# firmware/'s magic-number check also reports shared/ and protocol/ headers; it is meant
+# for firmware/ and boards/ only, and only those findings are kept.
+grep -E '^/.*:[0-9]+:[0-9]+: (warning|error): ' "$raw" | sed "s|^$root/||" |
+  grep -vE '^(shared|protocol|host|tools|tests)/.*\[readability-magic-numbers\]$' | sort -u >"$findings" || true
 count=$(wc -l <"$findings")
 echo "clang-tidy: $count findings in ${#units[@]} translation units ($findings)"
 if [[ $count -gt 0 ]]; then
