@@ -7,22 +7,30 @@ float abs_f(float v) { return v < 0 ? -v : v; }
 float sign(float v) { return v > 0 ? 1.0f : (v < 0 ? -1.0f : 0.0f); }
 float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-// exp(x) for x <= 0 without libm (freestanding): squaring a short Taylor series.
+// exp(x) for x <= 0 without libm (freestanding): squaring a short Taylor series. Halved
+// into [-1/8, 0] first, where the series to x^4 is good to float precision.
+constexpr float kExpSeriesMin = -0.125f;
+constexpr float kInverse3Factorial = 1.0f / 6.0f, kInverse4Factorial = 1.0f / 24.0f;
+
 float exp_negative(float x) {
   int halvings = 0;
-  while (x < -0.125f) {
+  while (x < kExpSeriesMin) {
     x *= 0.5f;
     ++halvings;
   }
-  float r = 1.0f + x * (1.0f + x * (0.5f + x * (1.0f / 6.0f + x * (1.0f / 24.0f))));
+  float r = 1.0f + x * (1.0f + x * (0.5f + x * (kInverse3Factorial + x * kInverse4Factorial)));
   while (halvings-- > 0) r *= r;
   return r;
 }
 
+// Newton's iterations from max(v, 1): they halve r while it is far above sqrt(v), then
+// converge quadratically, so 40 reach float precision for any v below 1e20.
+constexpr int kSqrtIterations = 40;
+
 float sqrt_f(float v) {
   if (v <= 0) return 0;
   float r = v > 1.0f ? v : 1.0f;
-  for (int i = 0; i < 40; ++i) r = 0.5f * (r + v / r);
+  for (int i = 0; i < kSqrtIterations; ++i) r = 0.5f * (r + v / r);
   return r;
 }
 
@@ -125,9 +133,9 @@ float time_optimal_bound_s(const firmware::GearmotorData& d, float distance_rad)
   const float inertia = d.rotor_inertia_kgm2 * n * n + d.load_inertia_kgm2;
   const float kt = d.torque_constant_Nm_A * n * d.gear_efficiency, ke = d.torque_constant_Nm_A * n;
   const float friction = d.friction_Nm * n, viscous = d.viscous_Nms * n * n;
-  const int steps = 4000;
+  constexpr int steps = 4000;  // steps along the path of the two speed envelopes
   const float dx = abs_f(distance_rad) / steps;
-  static float forward[4001];
+  static float forward[steps + 1];
   float v = 0;
   forward[0] = 0;
   for (int i = 0; i < steps; ++i) {
@@ -142,7 +150,8 @@ float time_optimal_bound_s(const firmware::GearmotorData& d, float distance_rad)
     const float next = sqrt_f(backward * backward + 2.0f * a * dx);
     const float v0 = forward[i] < backward ? forward[i] : backward;
     const float v1 = forward[i - 1] < next ? forward[i - 1] : next;
-    t += 2.0f * dx / (v0 + v1 > 1e-9f ? v0 + v1 : 1e-9f);
+    constexpr float kLeastSpeed_rad_s = 1e-9f;  // the first and last steps start from rest
+    t += 2.0f * dx / (v0 + v1 > kLeastSpeed_rad_s ? v0 + v1 : kLeastSpeed_rad_s);
     backward = next;
   }
   return t;

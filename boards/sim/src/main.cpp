@@ -41,21 +41,27 @@ long parse_long(const char* flag, const char* text, long lo, long hi) {
   return v;
 }
 
+constexpr long kDefaultLoopHz = 10000;  // the boards' own control rate (default_head_config)
+constexpr long kMinLoopHz = 100, kMaxLoopHz = 50000;
+constexpr long kMaxFreezeAfterMs = 24L * 60 * 60 * 1000;  // a day
+constexpr size_t kPtyNameSize = 256;   // openpty writes the slave's name here, unbounded
+constexpr size_t kReadChunk_bytes = 4096;
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  long loop_hz = 10000, freeze_axis = -1, freeze_after_ms = 0;
+  long loop_hz = kDefaultLoopHz, freeze_axis = -1, freeze_after_ms = 0;
   static std::string board = "headkit-sim";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") usage(0);
     if (i + 1 >= argc) usage(2);
     if (a == "--loop-hz") {
-      loop_hz = parse_long("--loop-hz", argv[++i], 100, 50000);
+      loop_hz = parse_long("--loop-hz", argv[++i], kMinLoopHz, kMaxLoopHz);
     } else if (a == "--freeze-encoder") {
       freeze_axis = parse_long("--freeze-encoder", argv[++i], 0, 2);
     } else if (a == "--after-ms") {
-      freeze_after_ms = parse_long("--after-ms", argv[++i], 0, 86400000);
+      freeze_after_ms = parse_long("--after-ms", argv[++i], 0, kMaxFreezeAfterMs);
     } else if (a == "--board") {
       board = argv[++i];
     } else {
@@ -64,7 +70,7 @@ int main(int argc, char** argv) {
   }
 
   int master = -1, slave = -1;
-  char name[256];
+  char name[kPtyNameSize];
   termios raw{};
   cfmakeraw(&raw);
   if (openpty(&master, &slave, name, &raw, nullptr) != 0) {
@@ -88,7 +94,7 @@ int main(int argc, char** argv) {
   clock_gettime(CLOCK_MONOTONIC, &next);
   const double start_s = static_cast<double>(next.tv_sec) + 1e-9 * static_cast<double>(next.tv_nsec);
   uint64_t ticks_done = 0;
-  uint8_t buffer[4096];
+  uint8_t buffer[kReadChunk_bytes];
   while (!g_stop) {
     next.tv_nsec += 1000000;
     if (next.tv_nsec >= 1000000000) next.tv_nsec -= 1000000000, ++next.tv_sec;

@@ -1,5 +1,7 @@
 #include "headkit/sim/simulated_head.hpp"
 
+#include <cmath>
+
 namespace headkit::sim {
 
 SimulatedHead::SimulatedHead(const firmware::HeadConfig& config)
@@ -32,7 +34,7 @@ void SimulatedHead::step() {
 }
 
 void SimulatedHead::step_for_ms(uint32_t ms) {
-  const auto ticks = static_cast<uint64_t>(ms * 1000.0 / period_us_ + 0.5);
+  const auto ticks = static_cast<uint64_t>(std::llround(ms * 1000.0 / period_us_));
   for (uint64_t i = 0; i < ticks; ++i) step();
 }
 

@@ -18,7 +18,8 @@ namespace headkit::plant {
 
 class GearmotorPlant {
  public:
-  explicit GearmotorPlant(const firmware::GearmotorData& data, float substep_s = 25e-6f);
+  static constexpr float kDefaultSubstep_s = 25e-6f;  // a quarter of the 10 kHz control tick
+  explicit GearmotorPlant(const firmware::GearmotorData& data, float substep_s = kDefaultSubstep_s);
 
   // Advances by dt (a whole number of substeps is taken) with the bridge
   //   drive: at `duty` in [-1, 1] of the supply, the current clamped to the bridge's limit;
