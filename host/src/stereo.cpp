@@ -186,15 +186,17 @@ Eigen::Index StereoRig::triangulate_batch(StereoMethod method, const Eigen::Ref<
       detail::stereo_block(kernel_, method, left.data() + 2 * start, right.data() + 2 * start,
                            points.data() + 3 * start, status_out);
     } else {
-      for (int i = 0; i < b; ++i) {
-        const Eigen::Index col = start + std::min(i, count - 1);  // pad the tail with its last point
+      for (Eigen::Index i = 0; i < b; ++i) {
+        const Eigen::Index col = start + std::min<Eigen::Index>(i, count - 1);  // pad the tail with its last point
         left_xy[2 * i] = left(0, col);
         left_xy[2 * i + 1] = left(1, col);
         right_xy[2 * i] = right(0, col);
         right_xy[2 * i + 1] = right(1, col);
       }
       detail::stereo_block(kernel_, method, left_xy, right_xy, xyz, status_out);
-      for (int i = 0; i < count; ++i) points.col(start + i) = Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      for (Eigen::Index i = 0; i < count; ++i) {
+        points.col(start + i) = Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      }
     }
     for (int i = 0; i < count; ++i) failures += status_out[i] != StereoStatus::ok;
     if (status != nullptr && status_out == block_status) {
