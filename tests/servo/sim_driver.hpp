@@ -54,7 +54,7 @@ class SimDriver {
   }
   void raw(const std::vector<uint8_t>& bytes) { head.receive(bytes.data(), bytes.size()); }
   void run_ms(double ms) {
-    const int ticks = static_cast<int>(ms * head.core().config().loop_rate_hz / 1000.0 + 0.5);
+    const int ticks = static_cast<int>(std::lround(ms * head.core().config().loop_rate_hz / 1000.0));
     for (int i = 0; i < ticks; ++i) {
       head.step();
       if (each_tick) each_tick();
