@@ -41,7 +41,10 @@ TEST(Cobs, RoundTripsRandomFramesWithNoZeroOnTheWire) {
     const size_t n = rng() % 600;
     std::vector<uint8_t> in(n);
     const int zero_odds = static_cast<int>(rng() % 4);  // from no zeros to many
-    for (auto& b : in) b = (zero_odds && rng() % (4 * static_cast<size_t>(zero_odds)) == 0) ? 0 : static_cast<uint8_t>(rng());
+    for (auto& b : in) {
+      const bool zero = zero_odds && rng() % (4 * static_cast<size_t>(zero_odds)) == 0;
+      b = zero ? 0 : static_cast<uint8_t>(rng());
+    }
     std::vector<uint8_t> enc(cobs_max_encoded_size(n)), dec(n + 1);
     const size_t e = cobs_encode(in.data(), n, enc.data(), enc.size());
     ASSERT_GT(e, n);

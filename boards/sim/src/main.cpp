@@ -44,7 +44,8 @@ long parse_long(const char* flag, const char* text, long lo, long hi) {
 constexpr long kDefaultLoopHz = 10000;  // the boards' own control rate (default_head_config)
 constexpr long kMinLoopHz = 100, kMaxLoopHz = 50000;
 constexpr long kMaxFreezeAfterMs = 24L * 60 * 60 * 1000;  // a day
-constexpr size_t kPtyNameSize = 256;   // openpty writes the slave's name here, unbounded
+// openpty writes the slave's name here, unbounded.
+constexpr size_t kPtyNameSize = 256;
 constexpr size_t kReadChunk_bytes = 4096;
 
 }  // namespace

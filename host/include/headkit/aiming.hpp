@@ -1,7 +1,7 @@
 // Pointing the eyes (report section 10), with the target taken relative to the tilt axis
-// (docs/conventions.md, "Where the report is corrected"). The optic axis of each eye lies in the plane y' = ALT_OFFSET of the frame
-// rotated by the altitude, and passes through the eye's yaw axis, so a FLANGE point
-// q = p - (EYE_X, NECK, 0) is centred when
+// (docs/conventions.md, "Where the report is corrected"). The optic axis of each eye lies
+// in the plane y' = ALT_OFFSET of the frame rotated by the altitude, and passes through the
+// eye's yaw axis, so a FLANGE point q = p - (EYE_X, NECK, 0) is centred when
 //     h = |(q_y, q_z)|,  alt = atan2(-q_y, q_z) - asin(d / h),  d = -ALT_OFFSET
 //     az = atan2(q_x, q_z cos(alt) - q_y sin(alt)).
 // The altitude depends only on (q_y, q_z), which both eyes share, so one altitude and
