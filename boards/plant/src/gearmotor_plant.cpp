@@ -9,14 +9,18 @@ using fx::abs_f;
 float sign(float v) { return v > 0 ? 1.0f : (v < 0 ? -1.0f : 0.0f); }
 float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-// exp(x) for x <= 0 without libm (freestanding): squaring a short Taylor series.
+// exp(x) for x <= 0 without libm (freestanding): squaring a short Taylor series. Halved
+// into [-1/8, 0] first, where the series to x^4 is good to float precision.
+constexpr float kExpSeriesMin = -0.125f;
+constexpr float kInverse3Factorial = 1.0f / 6.0f, kInverse4Factorial = 1.0f / 24.0f;
+
 float exp_negative(float x) {
   int halvings = 0;
-  while (x < -0.125f) {
+  while (x < kExpSeriesMin) {
     x *= 0.5f;
     ++halvings;
   }
-  float r = 1.0f + x * (1.0f + x * (0.5f + x * (1.0f / 6.0f + x * (1.0f / 24.0f))));
+  float r = 1.0f + x * (1.0f + x * (0.5f + x * (kInverse3Factorial + x * kInverse4Factorial)));
   while (halvings-- > 0) r *= r;
   return r;
 }
