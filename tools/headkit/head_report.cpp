@@ -2,8 +2,6 @@
 
 #include <sstream>
 
-#include "headkit/protocol/head_state.hpp"
-
 namespace headkit::cli {
 namespace {
 
