@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# One executable per layer, linking that layer only (shared, protocol, firmware, host); the
+# integration, servo, CLI and golden suites are cross-layer.
+add_subdirectory(shared)
+add_subdirectory(protocol)
+add_subdirectory(firmware)
 add_subdirectory(unit)
 add_subdirectory(cli)
 add_subdirectory(fixed_accuracy)

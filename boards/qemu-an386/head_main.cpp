@@ -5,8 +5,9 @@
 // back, each after advancing the plants by one period, then sleeps (WFI) so QEMU's
 // -icount clock follows real time while idle. (Waking QEMU 10,000 times a second costs
 // more real time than a period: its virtual clock then fell to ~0.6x real time.) The
-// core's clock is control time, one period per tick, as in headkit-sim; the tick's own
-// duration is still timed by SysTick, in instructions under -icount shift=0.
+// core's clock is control time, one period per tick, as in headkit-sim, kept within
+// kCatchUp_ms of the board clock after the emulator stalls; the tick's own duration is
+// still timed by SysTick, in instructions under -icount shift=0.
 #include "board.hpp"
 #include "headkit/firmware/head_controller.hpp"
 #include "headkit/plant/gearmotor_plant.hpp"
@@ -14,6 +15,8 @@
 namespace {
 
 using namespace headkit;
+
+constexpr uint32_t kCatchUp_ms = 20;  // missed control time run after a stall; the rest skipped
 
 class QemuHead final : public firmware::Board {
  public:
@@ -88,10 +91,13 @@ int main() {
     }
     seen = board::periods();
     const uint64_t due = board::ticks_now() / clock_per_tick;
-    // After a stall of the emulator (the host was busy) run every missed tick: control
-    // time and the plants stay in step, so a streamed target's time stamps stay right.
-    // Only a stall beyond a second is given up on.
-    if (due > ticks + 1000u * ticks_per_ms) ticks = static_cast<uint32_t>(due - 1000u * ticks_per_ms);
+    // After a stall of the emulator (the host was busy) run the missed ticks, up to
+    // kCatchUp_ms of them; beyond that, skip the rest: control time jumps to the board
+    // clock and the plants (simulated in this image) pause with it. The head's clock then
+    // never falls more than kCatchUp_ms behind real time, so the host's clock sync and
+    // the firmware's window for stamped targets stay true on a machine too busy to give
+    // the emulator all the time it needs (it then runs fewer ticks a second, not late ones).
+    if (due > ticks + kCatchUp_ms * ticks_per_ms) ticks = static_cast<uint32_t>(due - kCatchUp_ms * ticks_per_ms);
     while (ticks < due) {
       head.advance_plants(dt);
       head.set_control_time(++ticks * period_us);

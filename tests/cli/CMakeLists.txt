@@ -1,6 +1,9 @@
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(headkit_cli_tests test_cli.cpp test_cli_tool.cpp test_cli_output.cpp)
-target_link_libraries(headkit_cli_tests PRIVATE headkit::host GTest::gtest_main nlohmann_json::nlohmann_json)
+# The CLI as a user runs it, and the tools' own pieces (svg_plot, the tuning plot writer).
+add_executable(headkit_cli_tests test_cli.cpp test_cli_tool.cpp test_cli_output.cpp test_svg_plot.cpp)
+target_include_directories(headkit_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests/common)
+target_link_libraries(headkit_cli_tests PRIVATE headkit::host headkit_servo_tools GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(headkit_cli_tests PRIVATE HEADKIT_CLI_PATH="$<TARGET_FILE:headkit_cli>")
 add_dependencies(headkit_cli_tests headkit_cli)
 headkit_strict(headkit_cli_tests)

@@ -293,6 +293,13 @@ TEST(CliDevice, TrackFollowsPointsFromStdinAndEndsOnTheLast) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["targets"], 51);
+  // Streamed at the pace the link keeps (at most 200 Hz): every line either sent or held
+  // back for a later one, and the rate used reported.
+  EXPECT_EQ(j["stream"]["sent"].get<int>() + j["stream"]["skipped"].get<int>(), 51) << j.dump();
+  EXPECT_GE(j["stream"]["sent"].get<int>(), 1);
+  EXPECT_EQ(j["stream"]["asked_hz"].get<double>(), 200);
+  EXPECT_LE(j["stream"]["min_hz"].get<double>(), j["stream"]["median_hz"].get<double>());
+  EXPECT_LE(j["stream"]["median_hz"].get<double>(), 200);
   const CliRun aim = run("--json fixate 200 -50 1500");
   const auto a = nlohmann::json::parse(aim.out);
   EXPECT_NEAR(j["final"][0]["position_deg"].get<double>(), a["alt"].get<double>(), 0.05);

@@ -30,6 +30,7 @@ class SimDriver {
   // Runs after every control tick of run_ms (and ticks()), e.g. to watch the plants.
   std::function<void()> each_tick;
   std::vector<Telemetry> telemetry;
+  std::vector<AxisModelReport> axis_models;  // answers to AxisModelRequest
   Nak last_nak{};
 
   // Sends a command, runs one tick, and says whether it was acknowledged.
@@ -129,6 +130,10 @@ class SimDriver {
       if (id == FaultReport::kId) {
         FaultReport r;
         if (decode_payload(decoder_.payload(), decoder_.payload_size(), r) == DecodeError::none) faults.push_back(r);
+      }
+      if (id == AxisModelReport::kId) {
+        AxisModelReport m;
+        if (decode_payload(decoder_.payload(), decoder_.payload_size(), m) == DecodeError::none) axis_models.push_back(m);
       }
       if (id == Telemetry::kId) {
         Telemetry t;

@@ -6,19 +6,9 @@
 #include <random>
 
 #include "headkit/headkit.hpp"
+#include "seeded_rng.hpp"
 
 namespace headkit::test {
-
-// Every suite seeds from a fixed value so a failure replays; HEADKIT_TEST_SEED overrides.
-inline std::mt19937_64 make_rng(std::uint64_t salt) {
-  const char* env = std::getenv("HEADKIT_TEST_SEED");
-  const std::uint64_t seed = env ? std::strtoull(env, nullptr, 10) : 20261213ULL;
-  return std::mt19937_64(seed ^ (salt * 0x9E3779B97F4A7C15ULL));
-}
-
-inline double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
 
 inline Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
   Eigen::Quaterniond q(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));

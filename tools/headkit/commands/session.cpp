@@ -76,7 +76,15 @@ Json hold_json(const GazeHoldFigure& h) {
           {"worst_px", {{"left", h.worst_left_px}, {"right", h.worst_right_px}}},
           {"rms_px", {{"left", h.rms_left_px}, {"right", h.rms_right_px}}},
           {"frames", h.frames},
-          {"telemetry_latency_ms", {{"median", h.telemetry_latency_median_ms}, {"worst", h.telemetry_latency_worst_ms}}}};
+          {"telemetry_latency_ms", {{"median", h.telemetry_latency_median_ms}, {"worst", h.telemetry_latency_worst_ms}}},
+          {"stream_rate_hz",
+           {{"asked", h.stream_rate.asked_hz},
+            {"min", h.stream_rate.min_hz},
+            {"median", h.stream_rate.median_hz},
+            {"final", h.stream_rate.final_hz},
+            {"cuts", h.stream_rate.cuts},
+            {"reduced", h.stream_rate.reduced}}},
+          {"late_refused", h.late_refused}};
 }
 
 Json to_json(const SessionResult& s) {
@@ -141,6 +149,12 @@ std::string to_text(const SessionResult& s) {
          << " px (right), RMS " << column(fixed(h.rms_left_px, 2), 6) << " / " << column(fixed(h.rms_right_px, 2), 6)
          << " px, " << h.frames << " frames (telemetry " << fixed(h.telemetry_latency_median_ms, 1) << " ms late, worst "
          << fixed(h.telemetry_latency_worst_ms, 1) << ")\n";
+    if (h.stream_rate.reduced) {
+      text << "    taken at a reduced rate: the link fell behind, targets went out at " << fixed(h.stream_rate.min_hz, 0)
+           << "-" << fixed(h.stream_rate.asked_hz, 0) << " Hz (median " << fixed(h.stream_rate.median_hz, 0) << ", "
+           << h.late_refused << " refused as late), so this is not the " << fixed(h.stream_rate.asked_hz, 0)
+           << " Hz figure\n";
+    }
   }
   text << "\n3. the held point triangulated after the sway:\n" << fixation_line(r.after_hold);
   return text.str();

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "commands/commands.hpp"
+#include "headkit/device/late_target_watch.hpp"
+#include "headkit/device/stream_rate_governor.hpp"
 #include "head_link.hpp"
 #include "head_report.hpp"
 #include "options.hpp"
@@ -20,9 +22,15 @@ struct TrackOptions {
 };
 
 struct TrackResult {
-  int targets;
+  int targets;               // lines read
+  int sent = 0, skipped = 0;  // pursuit targets streamed, and held back to keep the link's pace
+  device::StreamRateSummary rate;
   device::HeadStatus final;  // at rest on the last target
 };
+
+// Targets stream at up to this rate; a link that falls behind cuts it (StreamRateGovernor)
+// and the lines that come faster are held back (the latest wins at the next send).
+constexpr double kTrackMaxRate_hz = 200;
 
 // One line of stdin as numbers: InvalidArgument naming the line if it is not `wanted` of them.
 std::array<double, 3> parse_line(const std::string& line, int line_number, bool pixels) {
@@ -48,6 +56,14 @@ TrackResult run(const Context& ctx, const TrackOptions& o) {
   bool have_previous = false;
   device::AxisAngles_deg previous{};
   double previous_us = 0;
+  device::StreamRateOptions rate_options;
+  rate_options.asked_hz = kTrackMaxRate_hz;
+  device::StreamRateGovernor governor(rate_options);
+  const device::LateTargetWatch late(head->session());
+  head->take_telemetry_lateness_ms();  // from here on
+  uint32_t refused_seen = 0;
+  double last_sent_us = -1e18;
+  TrackResult result{};
   while (std::getline(std::cin, line)) {
     ++line_number;
     if (line.empty() || line[0] == '#') continue;
@@ -62,28 +78,53 @@ TrackResult run(const Context& ctx, const TrackOptions& o) {
       if (have_previous && now - previous_us > 1000 && now - previous_us < 200000) {
         for (int k = 0; k < 3; ++k) velocity[k] = (target[k] - previous[k]) / ((now - previous_us) * 1e-6);
       }
-      head->track(target, velocity, now);
       previous = target;
       previous_us = now;
       have_previous = true;
+      if (now - last_sent_us < 1e6 / governor.rate_hz()) {
+        ++result.skipped;
+      } else {
+        const uint32_t refused = late.refused_so_far();
+        governor.update(now * 1e-6, head->take_telemetry_lateness_ms(), refused - refused_seen);
+        refused_seen = refused;
+        head->track(target, velocity, now);
+        last_sent_us = now;
+        ++result.sent;
+      }
     }
     ++followed;
   }
   if (followed == 0) throw InvalidArgument("track: no targets on stdin");
   // The stream ended: come to rest on its last target and report where the head is.
   if (!o.pixels) head->move_to(previous);
-  return {followed, head->wait_settled(0.05, std::chrono::seconds(5)).final};
+  result.targets = followed;
+  result.rate = governor.summary();
+  result.final = head->wait_settled(0.05, std::chrono::seconds(5)).final;
+  return result;
 }
 
 Json to_json(const TrackResult& r) {
   Json doc = Json{{"targets", r.targets}, {"final", Json::array()}};
+  doc["stream"] = {{"sent", r.sent},
+                   {"skipped", r.skipped},
+                   {"asked_hz", r.rate.asked_hz},
+                   {"min_hz", r.rate.min_hz},
+                   {"median_hz", r.rate.median_hz},
+                   {"final_hz", r.rate.final_hz},
+                   {"reduced", r.rate.reduced}};
   for (const auto& a : r.final.axes) doc["final"].push_back({{"name", a.name}, {"position_deg", a.position_deg}});
   return doc;
 }
 
 std::string to_text(const TrackResult& r) {
-  return "followed " + std::to_string(r.targets) + " targets; at rest at " +
-         axis_angles_text(device::positions_of(r.final)) + "\n";
+  std::string text = "followed " + std::to_string(r.targets) + " targets; at rest at " +
+                     axis_angles_text(device::positions_of(r.final)) + "\n";
+  if (r.sent + r.skipped > 0) {
+    text += "streamed " + std::to_string(r.sent) + " pursuit targets (" + std::to_string(r.skipped) +
+            " held back), at " + fixed(r.rate.min_hz, 0) + "-" + fixed(r.rate.asked_hz, 0) + " Hz" +
+            (r.rate.reduced ? ": the link fell behind and the rate was cut\n" : "\n");
+  }
+  return text;
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // Tables for the fixed-point functions. Literal values (not computed at compile time) so
-// the host and every cross compiler use the same bits; tests/unit/test_fixed_types.cpp
+// the host and every cross compiler use the same bits; tests/shared/test_fixed_types.cpp
 // recomputes each entry in long double and checks it is correctly rounded.
 #pragma once
 

@@ -1,12 +1,14 @@
 // The fixed-point types, tables and conversions of shared/: saturation driven to its
 // limits, the tables' rounding, binary angles, encoders, and the head code's error paths.
+#include <gtest/gtest.h>
+
 #include <cmath>
 
 #include "headkit/shared/encoder.hpp"
 #include "headkit/shared/fixed_math.hpp"
 #include "headkit/shared/head_fixed.hpp"
 #include "headkit/shared/pi.hpp"
-#include "test_support.hpp"
+#include "seeded_rng.hpp"
 
 namespace headkit::fx {
 namespace {
@@ -97,7 +99,7 @@ TEST(Encoder, CountsToAngleToCountsIsExactOverAWholeJointTurn) {
       const Angle a = angle_of_counts(e, counts);
       ASSERT_EQ(counts_of_angle(e, a), counts) << c;
       const double exact = 2 * kPi * static_cast<double>(c * e.direction) * e.gear_den / static_cast<double>(e.counts_per_turn_num());
-      worst_rad = std::max(worst_rad, std::abs(angle_difference(a.to_radians(), exact)));
+      worst_rad = std::max(worst_rad, std::abs(std::remainder(a.to_radians() - exact, 2 * kPi)));
     }
     EXPECT_LE(worst_rad, 0.5 * 2 * kPi / 4294967296.0 + 1e-15);
   }

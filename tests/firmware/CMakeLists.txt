@@ -1,0 +1,7 @@
+# firmware/ without a board: its tests link headkit::firmware (and so shared/ and
+# protocol/) only. The firmware on the simulated board is tests/servo.
+add_executable(headkit_firmware_tests test_trajectory.cpp test_oscillation_monitor.cpp)
+target_include_directories(headkit_firmware_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+target_link_libraries(headkit_firmware_tests PRIVATE headkit::firmware GTest::gtest_main)
+headkit_strict(headkit_firmware_tests)
+gtest_discover_tests(headkit_firmware_tests DISCOVERY_TIMEOUT 60)
