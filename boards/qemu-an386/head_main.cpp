@@ -16,7 +16,10 @@ namespace {
 
 using namespace headkit;
 
-constexpr uint32_t kCatchUp_ms = 20;  // missed control time run after a stall; the rest skipped
+// Missed control time run after a stall; the rest is skipped. Under the firmware's pursuit
+// timeout (100 ms), so a target the host stamps by its clock sync stays inside the window
+// the firmware takes stamps in.
+constexpr uint32_t kCatchUp_ms = 80;
 
 class QemuHead final : public firmware::Board {
  public:

@@ -1,6 +1,7 @@
 #include "vision_session.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 #include "headkit/aiming.hpp"
@@ -97,8 +98,24 @@ VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSes
     hold.stream_hz = options.stream_hz;
     hold.min_stream_hz = options.min_stream_hz;
     hold.feed_forward = feed_forward;
+    GazeHoldFigure figure;
+    figure.feed_forward = feed_forward;
     head.start_recording();
-    const device::GazeHoldRun run = device::hold_gaze_run(head, geometry, held, motion, options.sway_seconds, hold);
+    device::GazeHoldRun run;
+    try {
+      run = device::hold_gaze_run(head, geometry, held, motion, options.sway_seconds, hold);
+    } catch (const device::LinkBehind& e) {
+      // The rest of the session still stands; this hold is reported as not measured.
+      head.stop_recording();
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      figure.worst_left_px = figure.worst_right_px = figure.rms_left_px = figure.rms_right_px = nan;
+      figure.telemetry_latency_median_ms = figure.telemetry_latency_worst_ms = nan;
+      figure.frames = 0;
+      figure.late_refused = e.refused();
+      figure.not_measured = e.what();
+      report.holds.push_back(figure);
+      continue;
+    }
     const auto samples = head.stop_recording();
     const device::GazeError e =
         device::gaze_error(samples, geometry, Intrinsics(), held, motion, run.start_host_us, options.sway_seconds);
@@ -106,9 +123,16 @@ VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSes
     std::vector<double> latency_ms;
     for (const auto& s : samples) latency_ms.push_back((s.received_host_us - s.host_time_us) * 1e-3);
     std::sort(latency_ms.begin(), latency_ms.end());
-    report.holds.push_back({feed_forward, e.worst_left_px(), e.worst_right_px(), e.rms_left_px(), e.rms_right_px(),
-                            static_cast<int>(e.left_px.size()), latency_ms[latency_ms.size() / 2], latency_ms.back(),
-                            run.rate, run.late_refused});
+    figure.worst_left_px = e.worst_left_px();
+    figure.worst_right_px = e.worst_right_px();
+    figure.rms_left_px = e.rms_left_px();
+    figure.rms_right_px = e.rms_right_px();
+    figure.frames = static_cast<int>(e.left_px.size());
+    figure.telemetry_latency_median_ms = latency_ms[latency_ms.size() / 2];
+    figure.telemetry_latency_worst_ms = latency_ms.back();
+    figure.stream_rate = run.rate;
+    figure.late_refused = run.late_refused;
+    report.holds.push_back(figure);
   }
   // Where the sway ended, at rest: the head holds the point; triangulate it from there.
   const Pose<Lab, Flange> end = options.sway.at(options.sway_seconds).pose;

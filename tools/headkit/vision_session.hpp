@@ -8,6 +8,7 @@
 //    sub-pixel detector reports it) and the angles the head reached; compare.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "headkit/device/gaze_hold.hpp"
@@ -34,7 +35,11 @@ struct GazeHoldFigure {
   // min, median and final. stream_rate.reduced: taken at times below the asked rate, so
   // not the asked rate's figure; late_refused: targets the firmware refused as late.
   device::StreamRateSummary stream_rate;
-  uint32_t late_refused;
+  uint32_t late_refused = 0;
+  // Empty when measured; else why not (the link could not carry the targets in time even
+  // at the least rate: LinkBehind's message), and the numbers above are NaN.
+  std::string not_measured;
+  bool measured() const { return not_measured.empty(); }
 };
 
 struct VisionSessionOptions {
@@ -43,7 +48,7 @@ struct VisionSessionOptions {
   device::SwayMotion sway = default_sway();
   double sway_seconds = 2.0;
   double stream_hz = 100;
-  double min_stream_hz = 25;  // the least hold_gaze slows to while the link falls behind
+  double min_stream_hz = 10;  // the least hold_gaze slows to while the link falls behind
   double detector_resolution_px = 1.0 / 16;  // pixels are reported rounded to this
 
   static std::vector<Eigen::Vector3d> default_targets();

@@ -1,6 +1,7 @@
 #include "headkit/device/gaze_hold.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -64,7 +65,9 @@ GazeHoldRun hold_gaze_run(HeadClient& head, const HeadGeometry& geometry, const 
 
   const LateTargetWatch late(head.session());
   head.take_telemetry_lateness_ms();  // from here on
+  head.session().take_round_trip_excess_ms();
   uint32_t refused_seen = 0, refused_at_floor = 0;
+  double worst_round_trip_excess_ms = 0;
   GazeHoldRun run;
   run.start_host_us = static_cast<double>(head.session().host_time_us()) + 20000.0;
   auto next = std::chrono::steady_clock::now();
@@ -75,7 +78,10 @@ GazeHoldRun hold_gaze_run(HeadClient& head, const HeadGeometry& geometry, const 
     const uint32_t refused = late.refused_so_far();
     // Refusals while already at the least rate: slowing down cannot help those.
     if (governor.at_floor()) refused_at_floor += refused - refused_seen;
-    const double rate_hz = governor.update(now_us * 1e-6, head.take_telemetry_lateness_ms(), refused - refused_seen);
+    const double round_trip_excess_ms = head.session().take_round_trip_excess_ms();
+    if (round_trip_excess_ms > worst_round_trip_excess_ms) worst_round_trip_excess_ms = round_trip_excess_ms;
+    const double rate_hz =
+        governor.update(now_us * 1e-6, head.take_telemetry_lateness_ms(), refused - refused_seen, round_trip_excess_ms);
     refused_seen = refused;
     const FlangeState flange = motion(t_s);
     const HeadAngles angles = fixate(geometry, flange.pose.inverse() * target);
@@ -100,7 +106,15 @@ GazeHoldRun hold_gaze_run(HeadClient& head, const HeadGeometry& geometry, const 
   run.late_refused = late.refused_so_far();
   if (governor.at_floor()) refused_at_floor += run.late_refused - refused_seen;
   const bool too_many = run.late_refused * 10 > static_cast<uint32_t>(run.rate.targets);
-  if (refused_at_floor > 0 || too_many) late.check("hold_gaze");
+  if (refused_at_floor > 0 || too_many) {
+    char context[200];
+    std::snprintf(context, sizeof context,
+                  "hold_gaze (targets streamed at %.0f-%.0f Hz, median %.0f, %d cuts; %u of %d refused; the slowest "
+                  "command round trip %.0f ms over the least)",
+                  run.rate.min_hz, run.rate.asked_hz, run.rate.median_hz, run.rate.cuts, run.late_refused,
+                  run.rate.targets, worst_round_trip_excess_ms);
+    late.check(context);
+  }
   return run;
 }
 

@@ -1,5 +1,6 @@
 #include "headkit/device/session.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <sstream>
@@ -376,6 +377,9 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
         const auto& s = sender_->slots()[i];
         if (s.used && s.sequence == a.sequence && s.tries == 1) {
           clock_.add(static_cast<int64_t>(s.sent_us), h.time_us, now);
+          const double rtt_us = static_cast<double>(now - static_cast<int64_t>(s.sent_us));
+          if (!(rtt_us >= least_round_trip_us_)) least_round_trip_us_ = rtt_us;
+          if (!(rtt_us <= worst_round_trip_us_)) worst_round_trip_us_ = rtt_us;
         }
       }
       sender_->on_reply(a.sequence, false, 0, static_cast<uint64_t>(now), done);
@@ -467,6 +471,13 @@ Stats Session::request_stats() {
   command(StatsRequest{});
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;
+}
+
+double Session::take_round_trip_excess_ms() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double excess_ms = (worst_round_trip_us_ - least_round_trip_us_) / 1000.0;
+  worst_round_trip_us_ = NAN;
+  return excess_ms;
 }
 
 AxisModelReport Session::request_axis_model(int axis) {

@@ -31,17 +31,26 @@ StreamRateGovernor::StreamRateGovernor(const StreamRateOptions& o)
   require(std::isfinite(o.creep_per_s) && o.creep_per_s >= 0, "creep_per_s", o.creep_per_s, "finite and not negative");
 }
 
-double StreamRateGovernor::update(double now_s, double lateness_ms, uint32_t refused_late) {
+double StreamRateGovernor::update(double now_s, double lateness_ms, uint32_t refused_late,
+                                  double round_trip_excess_ms) {
   if (!std::isfinite(now_s) || now_s < last_s_) {
     throw InvalidArgument("StreamRateGovernor::update: time " + std::to_string(now_s) + " s is not finite or runs back");
   }
-  if (std::isinf(lateness_ms)) throw InvalidArgument("StreamRateGovernor::update: the lateness is infinite");
+  if (std::isinf(lateness_ms) || std::isinf(round_trip_excess_ms)) {
+    throw InvalidArgument("StreamRateGovernor::update: a lateness is infinite");
+  }
   const double dt_s = std::isnan(last_s_) ? 0.0 : now_s - last_s_;
   last_s_ = now_s;
 
-  const bool heard = !std::isnan(lateness_ms);
-  if (heard && !(lateness_ms >= link_floor_ms_)) link_floor_ms_ = lateness_ms;  // also when the floor is NaN
-  const double excess_ms = heard ? lateness_ms - link_floor_ms_ : NAN;
+  const bool heard_telemetry = !std::isnan(lateness_ms);
+  if (heard_telemetry && !(lateness_ms >= link_floor_ms_)) link_floor_ms_ = lateness_ms;  // also when the floor is NaN
+  // The later of the two directions: telemetry over its floor, commands over theirs.
+  const double telemetry_excess_ms = heard_telemetry ? lateness_ms - link_floor_ms_ : NAN;
+  const bool heard = heard_telemetry || !std::isnan(round_trip_excess_ms);
+  const double excess_ms = std::isnan(telemetry_excess_ms) ? round_trip_excess_ms
+                           : std::isnan(round_trip_excess_ms)
+                               ? telemetry_excess_ms
+                               : std::max(telemetry_excess_ms, round_trip_excess_ms);
 
   if (refused_late > 0 || (heard && excess_ms > options_.late_ms)) {
     if (std::isnan(last_cut_s_) || now_s - last_cut_s_ >= options_.settle_s) {

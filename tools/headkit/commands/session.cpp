@@ -72,7 +72,12 @@ Json fixation_json(const FixationFigure& f) {
 }
 
 Json hold_json(const GazeHoldFigure& h) {
+  if (!h.measured()) {
+    return {{"feed_forward", h.feed_forward}, {"measured", false}, {"not_measured_because", h.not_measured},
+            {"late_refused", h.late_refused}};
+  }
   return {{"feed_forward", h.feed_forward},
+          {"measured", true},
           {"worst_px", {{"left", h.worst_left_px}, {"right", h.worst_right_px}}},
           {"rms_px", {{"left", h.rms_left_px}, {"right", h.rms_right_px}}},
           {"frames", h.frames},
@@ -144,6 +149,11 @@ std::string to_text(const SessionResult& s) {
        << fixed(s.sway.min_lab_mm.z(), 1) << ".." << fixed(s.sway.max_lab_mm.z(), 1) << " mm (LAB);\n"
        << "   targets streamed at " << fixed(s.options.stream_hz, 0) << " Hz:\n";
   for (const auto& h : r.holds) {
+    if (!h.measured()) {
+      text << "  " << column(h.feed_forward ? "with gaze-Jacobian feed-forward:" : "positions only (no feed-forward):", -34)
+           << " not measured: " << h.not_measured << "\n";
+      continue;
+    }
     text << "  " << column(h.feed_forward ? "with gaze-Jacobian feed-forward:" : "positions only (no feed-forward):", -34)
          << " worst " << column(fixed(h.worst_left_px, 2), 6) << " px (left) " << column(fixed(h.worst_right_px, 2), 6)
          << " px (right), RMS " << column(fixed(h.rms_left_px, 2), 6) << " / " << column(fixed(h.rms_right_px, 2), 6)

@@ -61,6 +61,7 @@ TrackResult run(const Context& ctx, const TrackOptions& o) {
   device::StreamRateGovernor governor(rate_options);
   const device::LateTargetWatch late(head->session());
   head->take_telemetry_lateness_ms();  // from here on
+  head->session().take_round_trip_excess_ms();
   uint32_t refused_seen = 0;
   double last_sent_us = -1e18;
   TrackResult result{};
@@ -85,7 +86,8 @@ TrackResult run(const Context& ctx, const TrackOptions& o) {
         ++result.skipped;
       } else {
         const uint32_t refused = late.refused_so_far();
-        governor.update(now * 1e-6, head->take_telemetry_lateness_ms(), refused - refused_seen);
+        governor.update(now * 1e-6, head->take_telemetry_lateness_ms(), refused - refused_seen,
+                        head->session().take_round_trip_excess_ms());
         refused_seen = refused;
         head->track(target, velocity, now);
         last_sent_us = now;

@@ -54,7 +54,7 @@ struct GazeHoldOptions {
   // min_stream_hz, rather than queue targets until the firmware refuses them as late.
   // Off: always stream_hz.
   bool adapt_rate = true;
-  double min_stream_hz = 25;
+  double min_stream_hz = 10;
 };
 
 // What a hold streamed.

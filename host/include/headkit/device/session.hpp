@@ -14,6 +14,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <functional>
@@ -92,6 +93,11 @@ class Session {
   void subscribe_telemetry(uint16_t rate_hz, TelemetryHandler handler);
   uint32_t telemetry_received() const;
   uint32_t telemetry_lost() const;
+  // How much longer than the least round trip seen this session the slowest command
+  // exchange since the last call took (ms; NaN if none completed): the host-to-head
+  // direction falling behind (a backlog in a pty or a USB bridge), which telemetry's
+  // lateness, the other direction, does not show. For StreamRateGovernor.
+  double take_round_trip_excess_ms();
 
   // Asks the firmware for its stats (loop time, load, link counters) and returns them.
   protocol::Stats request_stats();
@@ -199,6 +205,7 @@ class Session {
   std::string schema_differences_;
 
   ClockSync clock_;
+  double least_round_trip_us_ = NAN, worst_round_trip_us_ = NAN;  // of first-try command exchanges
   protocol::LossCounter telemetry_loss_;
   protocol::Stats stats_;
   protocol::AxisModelReport axis_models_[protocol::kAxes];

@@ -3,8 +3,9 @@
 // to it; they queue, arrive ever later, and the firmware refuses those more than its
 // pursuit timeout after their instants (FaultCode::target_late). The governor watches what
 // the link delivers, once per target sent, and answers the rate to stream at:
-//   - late: telemetry arriving later than the link's own floor by more than late_ms, or
-//     any target refused as late. The rate is cut multiplicatively (by `cut`), at most
+//   - late: telemetry arriving later than the link's own floor by more than late_ms, a
+//     command's round trip longer than the least seen by as much (the other direction:
+//     targets queue there), or any target refused as late. The rate is cut multiplicatively (by `cut`), at most
 //     once per `settle_s`: a cut takes a while to drain what is already queued, and
 //     cutting again on the same backlog would overshoot to the floor.
 //   - on time (within on_time_ms of the floor): the rate creeps back up, linearly at
@@ -17,6 +18,7 @@
 // moves a frame in a few ms) is not the link falling behind.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -53,7 +55,10 @@ class StreamRateGovernor {
   // last update, NaN if no telemetry arrived; how many targets the firmware refused as
   // late since the last update. Returns the rate to send this target at (Hz). Time going
   // backwards, or a lateness of +-infinity, is InvalidArgument.
-  double update(double now_s, double lateness_ms, uint32_t refused_late);
+  // `round_trip_excess_ms`: how much longer than the least seen the slowest command round
+  // trip since the last update took (Session::take_round_trip_excess_ms; NaN: none), the
+  // host-to-head direction's lateness; it counts as telemetry's excess does.
+  double update(double now_s, double lateness_ms, uint32_t refused_late, double round_trip_excess_ms = NAN);
 
   double rate_hz() const { return rate_hz_; }
   bool at_floor() const { return rate_hz_ <= options_.floor_hz; }
