@@ -123,3 +123,16 @@ def test_a_board_name_that_is_not_utf8_reaches_python_escaped():
 def test_the_module_and_the_firmware_report_one_version(head):
     assert headkit.__version__.count(".") == 2
     assert head.status()["firmware"] == "headkit-fw " + headkit.__version__
+
+
+def test_a_port_that_cannot_be_opened_is_port_unavailable_a_device_error():
+    with pytest.raises(headkit.PortUnavailable) as raised:
+        headkit.HeadClient("/dev/headkit-no-such-port")
+    assert "/dev/headkit-no-such-port" in str(raised.value)
+    assert isinstance(raised.value, headkit.DeviceError)
+    assert isinstance(raised.value, headkit.Error)
+    assert not isinstance(raised.value, headkit.InvalidArgument)
+    # Every device error shares the base, as in C++.
+    for name in ["DeviceTimeout", "CommandRefused", "DeviceLost", "SessionTakenOver", "ProtocolError",
+                 "DeviceFault", "LinkBehind", "PortUnavailable"]:
+        assert issubclass(getattr(headkit, name), headkit.DeviceError), name

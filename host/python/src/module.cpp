@@ -15,13 +15,17 @@ PYBIND11_MODULE(_headkit, m) {
   py::register_exception<headkit::InvalidArgument>(m, "InvalidArgument", error.ptr());
   py::register_exception<headkit::BehindCamera>(m, "BehindCamera", error.ptr());
   py::register_exception<headkit::Unreachable>(m, "Unreachable", error.ptr());
-  py::register_exception<headkit::device::DeviceTimeout>(m, "DeviceTimeout", error.ptr());
-  py::register_exception<headkit::device::CommandRefused>(m, "CommandRefused", error.ptr());
-  auto lost = py::register_exception<headkit::device::DeviceLost>(m, "DeviceLost", error.ptr());
+  // The device errors under one base, as in C++ (headkit/device/errors.hpp); registered
+  // base first, since pybind11 tries the last registered translator first.
+  auto device = py::register_exception<headkit::device::DeviceError>(m, "DeviceError", error.ptr());
+  py::register_exception<headkit::device::PortUnavailable>(m, "PortUnavailable", device.ptr());
+  py::register_exception<headkit::device::DeviceTimeout>(m, "DeviceTimeout", device.ptr());
+  py::register_exception<headkit::device::CommandRefused>(m, "CommandRefused", device.ptr());
+  auto lost = py::register_exception<headkit::device::DeviceLost>(m, "DeviceLost", device.ptr());
   py::register_exception<headkit::device::SessionTakenOver>(m, "SessionTakenOver", lost.ptr());
-  py::register_exception<headkit::device::ProtocolError>(m, "ProtocolError", error.ptr());
-  py::register_exception<headkit::device::DeviceFault>(m, "DeviceFault", error.ptr());
-  py::register_exception<headkit::device::LinkBehind>(m, "LinkBehind", error.ptr());
+  py::register_exception<headkit::device::ProtocolError>(m, "ProtocolError", device.ptr());
+  py::register_exception<headkit::device::DeviceFault>(m, "DeviceFault", device.ptr());
+  py::register_exception<headkit::device::LinkBehind>(m, "LinkBehind", device.ptr());
   headkit::python::bind_pose(m);
   headkit::python::bind_kinematics(m);
   headkit::python::bind_vision(m);
