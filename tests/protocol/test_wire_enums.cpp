@@ -57,6 +57,12 @@ TEST(WireEnums, TheTablesAreFoldedIntoTheHashOfTheMessagesThatCarryThem) {
   EXPECT_NE(telemetry_hash_with(kAxisStateNames, renamed), message_hash<Telemetry>());
 }
 
+uint32_t bits_of(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
 TEST(WireFloats, AnAxisModelReportRoundTripsBitExactAndRefusesWhatCannotBeAModel) {
   auto rng = test::make_rng(401);
   for (int i = 0; i < 2000; ++i) {
@@ -73,7 +79,7 @@ TEST(WireFloats, AnAxisModelReportRoundTripsBitExactAndRefusesWhatCannotBeAModel
     ASSERT_EQ(n, payload_size<AxisModelReport>());
     AxisModelReport back;
     ASSERT_EQ(decode_payload(bytes, n, back), DecodeError::none);
-    EXPECT_EQ(std::memcmp(&back.inertia_kgm2, &m.inertia_kgm2, sizeof(float)), 0);
+    EXPECT_EQ(bits_of(back.inertia_kgm2), bits_of(m.inertia_kgm2));
     EXPECT_EQ(back.max_acceleration_rad_s2, m.max_acceleration_rad_s2);
     EXPECT_EQ(back.coulomb_friction_Nm, m.coulomb_friction_Nm);
     EXPECT_EQ(back.soft_min_rad, m.soft_min_rad);
