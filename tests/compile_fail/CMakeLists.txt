@@ -18,3 +18,19 @@ foreach(case 0 1 2 3 4)
       RESOURCE_LOCK build_tree)
   endif()
 endforeach()
+
+# The firmware's protocol handlers are the endpoint's alone: a board that calls one is
+# rejected by the compiler (it is private), so no board can skip the schema check.
+foreach(case 0 1)
+  add_executable(compile_fail_handler_case${case} board_calls_handler.cpp)
+  target_compile_definitions(compile_fail_handler_case${case} PRIVATE HEADKIT_CASE=${case})
+  target_link_libraries(compile_fail_handler_case${case} PRIVATE headkit_firmware)
+  if(NOT case EQUAL 0)
+    set_target_properties(compile_fail_handler_case${case} PROPERTIES EXCLUDE_FROM_ALL ON)
+    add_test(NAME firmware.board_cannot_call_a_handler.case${case}
+             COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target compile_fail_handler_case${case})
+    set_tests_properties(firmware.board_cannot_call_a_handler.case${case} PROPERTIES
+      PASS_REGULAR_EXPRESSION "is private within this context"
+      RESOURCE_LOCK build_tree)
+  endif()
+endforeach()

@@ -56,7 +56,12 @@ class HeadController {
   // Telemetry frames not sent because the serial port was still busy with earlier bytes.
   uint32_t telemetry_deferred() const { return telemetry_deferred_; }
 
-  // The endpoint's handler interface (headkit/protocol/firmware_endpoint.hpp).
+ private:
+  // The endpoint's handler interface (headkit/protocol/firmware_endpoint.hpp): called only
+  // by the endpoint, from on_byte, after its checks (session, schema, decode), so no board
+  // can skip them by calling command(Enable{}) itself (tests/compile_fail).
+  struct Transmit;
+  friend class protocol::FirmwareEndpoint<HeadController, Transmit>;
   void identify(protocol::Identify& id);
   void stats(protocol::Stats& s);
   void axis_model(uint8_t axis, protocol::AxisModelReport& report);
@@ -70,7 +75,6 @@ class HeadController {
   NakReason command(const protocol::EStop& m);
   NakReason command(const protocol::TelemetryRequest& m);
 
- private:
   struct Axis {
     AxisConfig config;  // live: limits and gains can be changed by command
     EncoderObserver observer;
