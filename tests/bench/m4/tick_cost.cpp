@@ -31,6 +31,17 @@ class CostBoard final : public firmware::Board {
 
 int32_t steps_of_deg(float deg) { return static_cast<int32_t>(deg / 360.0f * 4294967296.0f); }
 
+// Sends a message to the core as a host would, framed, byte by byte (the handlers are the
+// endpoint's own): outside the timed tick.
+template <class M>
+void send(firmware::HeadController& core, const M& m, uint16_t sequence, uint8_t flags, uint32_t now_us) {
+  static uint8_t payload[protocol::kMaxPayloadSize], wire[protocol::kMaxWireSize];
+  const size_t n = protocol::encode_payload(m, payload);
+  const size_t w =
+      protocol::encode_frame({protocol::kProtocolVersion, M::kId, sequence, flags, now_us}, payload, n, wire, sizeof wire);
+  for (size_t i = 0; i < w; ++i) core.on_byte(wire[i]);
+}
+
 }  // namespace
 
 firmware::HeadConfig cost_config() {
@@ -42,12 +53,17 @@ firmware::HeadConfig cost_config() {
 int main() {
   static CostBoard b;
   static firmware::HeadController core(b, cost_config());
+  protocol::IdentifyRequest hello;
+  hello.host_schema_hash = protocol::kSchemaHash;
+  hello.session_nonce = 1;
+  send(core, hello, 1, protocol::kFlagSync, b.time_us);
   protocol::Enable e;
   e.axis_mask = protocol::kAllAxesMask;
-  core.command(e);
+  send(core, e, 2, 0, b.time_us);
   protocol::TelemetryRequest t;
   t.rate_hz = 1000;
-  core.command(t);
+  send(core, t, 3, 0, b.time_us);
+  uint16_t setpoint_sequence = 1;
   board::ticks_start();
   uint64_t total = 0, worst = 0;
   const int kTicks = 20000;
@@ -58,7 +74,7 @@ int main() {
       protocol::AxisTargets s;
       const float deg = (i / 1000) % 2 ? -10.0f : 10.0f;
       s.angle[0] = steps_of_deg(deg), s.angle[1] = steps_of_deg(-deg), s.angle[2] = steps_of_deg(deg);
-      core.setpoint(s, b.time_us);
+      send(core, s, setpoint_sequence++, 0, b.time_us);
     } else if (i >= 10000 && i % 50 == 0) {  // then pursuit, a target every 5 ms
       protocol::AxisTargets s;
       s.flags = protocol::AxisTargets::kHasVelocity;
@@ -67,7 +83,7 @@ int main() {
         s.angle[a] = steps_of_deg(deg);
         s.velocity[a] = steps_of_deg(10.0f) / 1000;
       }
-      core.setpoint(s, b.time_us);
+      send(core, s, setpoint_sequence++, 0, b.time_us);
     }
     const uint64_t start = board::ticks_now();
     core.tick();
