@@ -6,6 +6,10 @@ namespace {
 float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 float sign(float v) { return v > 0.0f ? 1.0f : (v < 0.0f ? -1.0f : 0.0f); }
 
+// While the output saturates, the integrator loses 0.1 % a tick: it halves in about 690
+// ticks (69 ms at 10 kHz), fast enough not to wind up, slow enough not to jolt the output.
+constexpr float kSaturatedIntegratorBleed_per_tick = 0.999f;
+
 }  // namespace
 
 void AxisController::configure(const AxisModel& model, const AxisGains& gains, float dt_s) {
@@ -45,7 +49,7 @@ ControlOutput AxisController::update(const Reference& ref, float position_rad, f
     integrator_Nm_ += gains_.velocity_ki_Nm_per_rad * velocity_error * dt_s_;
     integrator_Nm_ = clamp(integrator_Nm_, -gains_.integrator_limit_Nm, gains_.integrator_limit_Nm);
   } else {
-    integrator_Nm_ *= 0.999f;  // bleed rather than hold: saturation means the model is off
+    integrator_Nm_ *= kSaturatedIntegratorBleed_per_tick;  // bleed rather than hold: saturation means the model is off
   }
   return {voltage, torque, saturated};
 }

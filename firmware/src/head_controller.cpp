@@ -5,6 +5,7 @@
 #include "headkit/shared/encoder.hpp"
 #include "headkit/shared/version.hpp"
 
+#include <limits>
 #include <math.h>
 
 namespace headkit::firmware {
@@ -19,10 +20,14 @@ float abs_f(float v) { return v < 0 ? -v : v; }
 float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 bool finite(float v) { return v == v && v - v == 0.0f; }
 
+// 2^31 - 128, the largest float below 2^31: a float of this size or more (either sign)
+// does not convert to int32_t, and saturates instead.
+constexpr float kInt32Saturation_steps = 2147483520.0f;
+
 int32_t steps_of(float rad) {
   const float s = rad * kStepsPerRad;
-  if (s >= 2147483520.0f) return 2147483647;
-  if (s <= -2147483520.0f) return -2147483647 - 1;
+  if (s >= kInt32Saturation_steps) return std::numeric_limits<int32_t>::max();
+  if (s <= -kInt32Saturation_steps) return std::numeric_limits<int32_t>::min();
   return static_cast<int32_t>(s);
 }
 float rad_of_steps(int32_t steps) { return static_cast<float>(steps) * kRadPerStep; }
@@ -38,9 +43,17 @@ T saturate(float v, float lo, float hi) {
 
 // Motion limits below 1 % of the board's would plan saccades of hours (and a float clock
 // that stops advancing): refused.
+constexpr float kSlowestMotionShare = 0.01f;  // 1 % of the board's velocity and acceleration
 bool too_slow(const MotionLimits& m, const MotionLimits& board) {
-  return m.max_velocity < 0.01f * board.max_velocity || m.max_acceleration < 0.01f * board.max_acceleration;
+  return m.max_velocity < kSlowestMotionShare * board.max_velocity ||
+         m.max_acceleration < kSlowestMotionShare * board.max_acceleration;
 }
+
+// The telemetry's int16_t fields saturate at their type's range.
+constexpr float kInt16Min_f = static_cast<float>(std::numeric_limits<int16_t>::min());
+constexpr float kInt16Max_f = static_cast<float>(std::numeric_limits<int16_t>::max());
+// Telemetry::rx_errors, a uint8_t count of receive errors since the last telemetry, saturates.
+constexpr uint32_t kRxErrorsMax = std::numeric_limits<uint8_t>::max();
 
 constexpr uint16_t kLatchedFaults = fault_bit(FaultCode::encoder) | fault_bit(FaultCode::stall) |
                                     fault_bit(FaultCode::position_limit) | fault_bit(FaultCode::estop) |
@@ -452,9 +465,9 @@ void HeadController::send_telemetry() {
     const Axis& a = axes_[i];
     t.position[i] = fx::angle_of_counts(a.config.encoder, a.counts).signed_steps();
     const float error_steps = (a.ref.position_rad - a.observer.position()) * kStepsPerRad;
-    t.following_error[i] = saturate<int16_t>(error_steps / Telemetry::kFollowingErrorStepsPerUnit, -32768.0f, 32767.0f);
+    t.following_error[i] = saturate<int16_t>(error_steps / Telemetry::kFollowingErrorStepsPerUnit, kInt16Min_f, kInt16Max_f);
     const float velocity_steps_s = a.observer.velocity() * kStepsPerRad;
-    t.velocity[i] = saturate<int16_t>(velocity_steps_s / Telemetry::kVelocityStepsPerSecondPerUnit, -32768.0f, 32767.0f);
+    t.velocity[i] = saturate<int16_t>(velocity_steps_s / Telemetry::kVelocityStepsPerSecondPerUnit, kInt16Min_f, kInt16Max_f);
     t.effort[i] = saturate<int8_t>(100.0f * a.output.torque_Nm / a.config.model.max_torque_Nm(), -100.0f, 100.0f);
     t.state[i] = static_cast<uint8_t>(a.state);
   }
@@ -464,7 +477,7 @@ void HeadController::send_telemetry() {
   const uint32_t errors = c.bad_crc + c.bad_stuffing + c.too_long + c.too_short;
   const uint32_t new_errors = errors - last_rx_errors_;
   last_rx_errors_ = errors;
-  t.rx_errors = static_cast<uint8_t>(new_errors > 255 ? 255 : new_errors);
+  t.rx_errors = static_cast<uint8_t>(new_errors > kRxErrorsMax ? kRxErrorsMax : new_errors);
   endpoint_.send(t);
 }
 

@@ -3,6 +3,7 @@
 #include "cpu_dispatch.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <limits>
 
@@ -130,10 +131,11 @@ template <int N>
   alignas(32) Block<N> p;
   HEADKIT_SIMD
   for (int i = 0; i < N; ++i) {
-    p.xl[i] = left_xy[2 * i];
-    p.yl[i] = left_xy[2 * i + 1];
-    p.xr[i] = right_xy[2 * i];
-    p.yr[i] = right_xy[2 * i + 1];
+    const std::ptrdiff_t xy = 2 * static_cast<std::ptrdiff_t>(i);  // point i's (x, y)
+    p.xl[i] = left_xy[xy];
+    p.yl[i] = left_xy[xy + 1];
+    p.xr[i] = right_xy[xy];
+    p.yr[i] = right_xy[xy + 1];
   }
 
   // One loop per method, each vectorized across the block's points.
@@ -148,7 +150,7 @@ template <int N>
         midpoint<true>(k, p.xl[i], p.yl[i], p.xr[i], p.yr[i], s.x[i], s.y[i], s.z[i], s.parallax_ok[i], s.front_ok[i]);
       }
       break;
-    case StereoMethod::midpoint:
+    case StereoMethod::midpoint:  // NOLINT(bugprone-branch-clone): not pseudoinverse's loop; clang-tidy 14 compares `omp simd` directives without their loops
       HEADKIT_SIMD
       for (int i = 0; i < N; ++i) {
         midpoint<true>(k, p.xl[i], p.yl[i], p.xr[i], p.yr[i], s.x[i], s.y[i], s.z[i], s.parallax_ok[i], s.front_ok[i]);
@@ -189,8 +191,9 @@ template <int N>
   }
   for (int i = 0; i < N; ++i) {
     StereoStatus st = static_cast<StereoStatus>(static_cast<int>(code[i]));
-    if (st != StereoStatus::ok && !(std::isfinite(left_xy[2 * i]) && std::isfinite(left_xy[2 * i + 1]) &&
-                                    std::isfinite(right_xy[2 * i]) && std::isfinite(right_xy[2 * i + 1]))) {
+    const std::ptrdiff_t xy = 2 * static_cast<std::ptrdiff_t>(i);
+    if (st != StereoStatus::ok && !(std::isfinite(left_xy[xy]) && std::isfinite(left_xy[xy + 1]) &&
+                                    std::isfinite(right_xy[xy]) && std::isfinite(right_xy[xy + 1]))) {
       st = StereoStatus::invalid_input;
     }
     status[i] = st;

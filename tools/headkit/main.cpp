@@ -80,9 +80,8 @@ std::string prefix_for(const CLI::App& app) {
   return prefix + ": ";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The whole command line, from building the commands to running the one asked for.
+int run(int argc, char** argv) {
   CLI::App app{"headkit: kinematics, cameras and stereo for the Rochester two-camera head on a PUMA arm.\n"
                "Angles in degrees, lengths in mm, pixels in the physical (column, row) order.",
                "headkit"};
@@ -152,4 +151,20 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Nothing escapes main, not even from building the commands (CLI11 throws on an option
+  // it cannot add) or from run's own handlers.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "headkit: internal error: " << one_line(e.what()) << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "headkit: internal error of an unknown kind\n";
+    return 1;
+  }
 }

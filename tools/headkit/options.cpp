@@ -34,7 +34,8 @@ void MatrixArgs::add_positionals(CLI::App* cmd) {
 Eigen::Matrix4d MatrixArgs::matrix() const {
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) m(r, c) = entries.at(static_cast<std::size_t>(4 * r + c));
+    const auto row = static_cast<std::size_t>(r);
+    for (int c = 0; c < 4; ++c) m(r, c) = entries.at(4 * row + static_cast<std::size_t>(c));
   }
   return m;
 }

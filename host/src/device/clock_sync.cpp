@@ -100,8 +100,9 @@ double ClockSync::host_time_of_stamp(uint32_t stamp_24, int64_t host_now_us) con
   const double mcu_now = mcu_at(static_cast<double>(host_now_us));
   const double base = std::floor(mcu_now / static_cast<double>(kWrap)) * static_cast<double>(kWrap);
   double candidate = base + static_cast<double>(stamp_24 & (kWrap - 1));
-  if (candidate - mcu_now > kWrap / 2) candidate -= kWrap;
-  if (mcu_now - candidate > kWrap / 2) candidate += kWrap;
+  const double half_wrap = static_cast<double>(kWrap) / 2.0;  // 2^23, exact either way
+  if (candidate - mcu_now > half_wrap) candidate -= kWrap;
+  if (mcu_now - candidate > half_wrap) candidate += kWrap;
   return host_at(candidate);
 }
 

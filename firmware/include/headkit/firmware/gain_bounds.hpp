@@ -20,6 +20,17 @@
 
 namespace headkit::firmware {
 
+// The bounds' ratios (the rule above).
+// w_v down to w_max / 10: a decade of velocity bandwidth for a host to tune in, above the
+// point where the loop stops holding against friction.
+inline constexpr float kVelocityBandwidthSpan = 10.0f;
+// position_kp down to w_v / 20: still stiff enough to hold within about a degree without
+// an integrator.
+inline constexpr float kPositionKpMinDivisor = 20.0f;
+// The integrator's corner (velocity_ki / velocity_kp) up to w_v / 4: kept a factor of 4
+// under the velocity loop's crossover, so its phase lag there stays small.
+inline constexpr float kIntegratorCornerMaxDivisor = 4.0f;
+
 struct GainBounds {
   float min_velocity_bandwidth_rad_s, max_velocity_bandwidth_rad_s;
 };
@@ -28,7 +39,7 @@ constexpr GainBounds gain_bounds(float observer_bandwidth_rad_s, uint32_t loop_r
   const float by_observer = 0.6f * observer_bandwidth_rad_s;
   const float by_rate = 2.0f * kPi_f * static_cast<float>(loop_rate_hz) / 30.0f;
   const float w_max = by_observer < by_rate ? by_observer : by_rate;
-  return {w_max / 10.0f, w_max};
+  return {w_max / kVelocityBandwidthSpan, w_max};
 }
 
 // Which gain is out of bounds (the Nak's detail names it), or none.
@@ -45,8 +56,8 @@ constexpr GainField check_gains(const AxisGains& g, const AxisModel& m, const Ga
   // Written so that NaN fails every test.
   const float w_v = g.velocity_kp_Nms / m.inertia_kgm2;
   if (!(w_v >= b.min_velocity_bandwidth_rad_s && w_v <= b.max_velocity_bandwidth_rad_s)) return GainField::velocity_kp;
-  if (!(g.position_kp_per_s >= w_v / 20.0f && g.position_kp_per_s <= w_v / 2.0f)) return GainField::position_kp;
-  if (!(g.velocity_ki_Nm_per_rad >= 0.0f && g.velocity_ki_Nm_per_rad <= g.velocity_kp_Nms * w_v / 4.0f)) {
+  if (!(g.position_kp_per_s >= w_v / kPositionKpMinDivisor && g.position_kp_per_s <= w_v / 2.0f)) return GainField::position_kp;
+  if (!(g.velocity_ki_Nm_per_rad >= 0.0f && g.velocity_ki_Nm_per_rad <= g.velocity_kp_Nms * w_v / kIntegratorCornerMaxDivisor)) {
     return GainField::velocity_ki;
   }
   if (!(g.acceleration_ff >= 0.0f && g.acceleration_ff <= 2.0f)) return GainField::acceleration_ff;

@@ -13,6 +13,31 @@ namespace headkit::firmware {
 
 inline constexpr int kAxisCount = protocol::kAxes;  // the wire's
 
+// The supervisor's defaults (docs/servo.md, "Stops", the table).
+// An unstable loop swings the following error across +-0.15 deg: beyond what a settling
+// saccade overshoots (target <= 0.1 deg), ...
+inline constexpr float kOscillationError_deg = 0.15f;
+inline constexpr uint32_t kOscillationHalfCycles = 8;  // ... 4 full cycles, not one overshoot ...
+inline constexpr uint32_t kOscillationWindow_ms = 200;  // ... within 200 ms: 20 Hz or faster
+// A runaway: the measured speed 30 % above the board's saccade speed, a margin over what
+// the feedback adds to a saccade's reference.
+inline constexpr float kOverspeedRatio = 1.3f;
+
+// The shipped head (default_head_config).
+// The encoder observer's tracking loop (docs/servo.md, "Structure"): a filtered velocity
+// where differencing counts at 10 kHz would step it by 0.7 rad/s a count; its bandwidth
+// also bounds the velocity loop's (gain_bounds.hpp).
+inline constexpr float kObserverBandwidth_rad_s = 3000.0f;
+inline constexpr float kAltitudeLimit_deg = 45.0f;  // the default soft limits (docs/conventions.md): alt +-45 deg ...
+inline constexpr float kAzimuthLimit_deg = 40.0f;   // ... and each azimuth +-40 deg
+inline constexpr uint32_t kLoopRate_hz = 10000;     // 10 kHz: the rate the shipped tuning is measured at
+inline constexpr uint32_t kWatchdog_ms = 250;       // host silent 250 ms while moving: 2.5x its 100 ms ping period
+inline constexpr uint32_t kPursuitTimeout_ms = 100;  // no pursuit target for 100 ms: controlled stop
+inline constexpr float kStallError_deg = 3.0f;       // a following error of 3 deg ...
+inline constexpr uint32_t kStall_ms = 100;           // ... held 100 ms (saccades settle in 38-100 ms)
+// Counts frozen 5 ms at half the peak torque: an axis moves a count in under a ms there.
+inline constexpr uint32_t kEncoderStuck_ms = 5;
+
 struct HeadConfig {
   const char* board_name;
   AxisConfig axes[kAxisCount];
@@ -28,11 +53,11 @@ struct HeadConfig {
   fx::HeadGeometry geometry;
   fx::Camera camera;
   // An unstable loop (OscillationMonitor): the following error swinging across +-this ...
-  float oscillation_error_rad = 0.15f * kPi_f / 180.0f;
-  uint32_t oscillation_half_cycles = 8;  // ... this many times ...
-  uint32_t oscillation_window_ms = 200;  // ... within this: oscillation fault
+  float oscillation_error_rad = kOscillationError_deg * kPi_f / 180.0f;
+  uint32_t oscillation_half_cycles = kOscillationHalfCycles;  // ... this many times ...
+  uint32_t oscillation_window_ms = kOscillationWindow_ms;  // ... within this: oscillation fault
   // A runaway: the measured speed beyond this share of the board's saccade speed.
-  float overspeed_ratio = 1.3f;
+  float overspeed_ratio = kOverspeedRatio;
 };
 
 // An axis driven by `d`, tuned by the shipped rule, within [min_deg, max_deg].
@@ -49,7 +74,7 @@ constexpr AxisConfig axis_config(const char* name, const drive::GearmotorData& d
   a.encoder.gear_den = 1;
   a.encoder.direction = 1;
   a.encoder.zero_offset_counts = 0;
-  a.observer_bandwidth_rad_s = 3000.0f;
+  a.observer_bandwidth_rad_s = kObserverBandwidth_rad_s;
   return a;
 }
 
@@ -58,16 +83,16 @@ constexpr AxisConfig axis_config(const char* name, const drive::GearmotorData& d
 constexpr HeadConfig default_head_config(const char* board_name) {
   HeadConfig h{};
   h.board_name = board_name;
-  h.axes[0] = axis_config("alt", drive::altitude_drive(), -45.0f, 45.0f);
-  h.axes[1] = axis_config("az_left", drive::azimuth_drive(), -40.0f, 40.0f);
-  h.axes[2] = axis_config("az_right", drive::azimuth_drive(), -40.0f, 40.0f);
-  h.loop_rate_hz = 10000;
-  h.watchdog_ms = 250;
-  h.pursuit_timeout_ms = 100;
+  h.axes[0] = axis_config("alt", drive::altitude_drive(), -kAltitudeLimit_deg, kAltitudeLimit_deg);
+  h.axes[1] = axis_config("az_left", drive::azimuth_drive(), -kAzimuthLimit_deg, kAzimuthLimit_deg);
+  h.axes[2] = axis_config("az_right", drive::azimuth_drive(), -kAzimuthLimit_deg, kAzimuthLimit_deg);
+  h.loop_rate_hz = kLoopRate_hz;
+  h.watchdog_ms = kWatchdog_ms;
+  h.pursuit_timeout_ms = kPursuitTimeout_ms;
   h.pursuit_capture_rad = 1.0f * kPi_f / 180.0f;
-  h.stall_error_rad = 3.0f * kPi_f / 180.0f;
-  h.stall_ms = 100;
-  h.encoder_stuck_ms = 5;
+  h.stall_error_rad = kStallError_deg * kPi_f / 180.0f;
+  h.stall_ms = kStall_ms;
+  h.encoder_stuck_ms = kEncoderStuck_ms;
   h.limit_margin_rad = 1.0f * kPi_f / 180.0f;
   h.geometry = fx::HeadGeometry::report();
   h.camera = fx::Camera::report();

@@ -17,7 +17,7 @@ struct EnumName {
 };
 
 // For a list macro X(name, value) ...: the enumerators, and the table's entries.
-#define HEADKIT_ENUM_VALUE(NAME, VALUE) NAME = VALUE,
+#define HEADKIT_ENUM_VALUE(NAME, VALUE) NAME = (VALUE),
 #define HEADKIT_ENUM_NAME(NAME, VALUE) EnumName{VALUE, #NAME},
 
 // The name of `value` in `table`, or "unknown".

@@ -230,12 +230,10 @@ class FirmwareEndpoint {
         break;
       }
       case Receiver::Verdict::unsynced:
-        reply_nak(h.sequence, h.message_id, NakReason::not_synced, 0, false);
-        break;
       case Receiver::Verdict::too_old:
-        // Older than any answer kept: not this session's (a host whose session another
-        // host's handshake ended). Say so, with this session's nonce, rather than leave it
-        // waiting for an answer that never comes.
+        // too_old: older than any answer kept, so not this session's (a host whose session
+        // another host's handshake ended). Say so, with this session's nonce, rather than
+        // leave it waiting for an answer that never comes.
         reply_nak(h.sequence, h.message_id, NakReason::not_synced, 0, false);
         break;
     }

@@ -54,8 +54,11 @@ struct Camera {
   uint32_t measured_steps_per_raw_px_x_q24, measured_steps_per_raw_px_y_q24;
 
   static constexpr uint32_t steps_per_raw_px_q24(double pixels_per_degree) {
-    // 2^32 / 360 steps per degree, over pixels per degree and 2^16 raw units per pixel.
-    return static_cast<uint32_t>(4294967296.0 / 360.0 / pixels_per_degree / 65536.0 * 16777216.0 + 0.5);
+    // 2^32 / 360 steps per degree, over pixels per degree and 2^16 raw units per pixel;
+    // to the nearest (half up, and exactly: x + 0.5 can itself round up).
+    const double q24 = 4294967296.0 / 360.0 / pixels_per_degree / 65536.0 * 16777216.0;
+    const auto whole = static_cast<uint32_t>(q24);
+    return q24 - static_cast<double>(whole) >= 0.5 ? whole + 1 : whole;
   }
   static constexpr Camera report() {
     return {Pixels::from_double(report::kFocal_px), Q30::from_double(report::kAspect),
