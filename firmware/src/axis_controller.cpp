@@ -6,8 +6,9 @@ namespace {
 float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 float sign(float v) { return v > 0.0f ? 1.0f : (v < 0.0f ? -1.0f : 0.0f); }
 
-// While the output saturates, the integrator loses 0.1 % a tick: it halves in about 690
-// ticks (69 ms at 10 kHz), fast enough not to wind up, slow enough not to jolt the output.
+// While the output saturates, the integrator loses 0.1 % a tick (it halves in about 690
+// ticks, 69 ms at 10 kHz): a slow bleed rather than a hold, or a reset that would step the
+// output.
 constexpr float kSaturatedIntegratorBleed_per_tick = 0.999f;
 
 }  // namespace

@@ -5,8 +5,8 @@
 #include "headkit/shared/encoder.hpp"
 #include "headkit/shared/version.hpp"
 
-#include <limits>
 #include <math.h>
+#include <limits>
 
 namespace headkit::firmware {
 namespace {
@@ -465,9 +465,11 @@ void HeadController::send_telemetry() {
     const Axis& a = axes_[i];
     t.position[i] = fx::angle_of_counts(a.config.encoder, a.counts).signed_steps();
     const float error_steps = (a.ref.position_rad - a.observer.position()) * kStepsPerRad;
-    t.following_error[i] = saturate<int16_t>(error_steps / Telemetry::kFollowingErrorStepsPerUnit, kInt16Min_f, kInt16Max_f);
+    t.following_error[i] = saturate<int16_t>(error_steps / Telemetry::kFollowingErrorStepsPerUnit, kInt16Min_f,
+                                             kInt16Max_f);
     const float velocity_steps_s = a.observer.velocity() * kStepsPerRad;
-    t.velocity[i] = saturate<int16_t>(velocity_steps_s / Telemetry::kVelocityStepsPerSecondPerUnit, kInt16Min_f, kInt16Max_f);
+    t.velocity[i] = saturate<int16_t>(velocity_steps_s / Telemetry::kVelocityStepsPerSecondPerUnit, kInt16Min_f,
+                                      kInt16Max_f);
     t.effort[i] = saturate<int8_t>(100.0f * a.output.torque_Nm / a.config.model.max_torque_Nm(), -100.0f, 100.0f);
     t.state[i] = static_cast<uint8_t>(a.state);
   }

@@ -3,8 +3,8 @@
 #include "cpu_dispatch.hpp"
 
 #include <algorithm>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 // `omp simd` asks for vectorization across the points of a block; built with
@@ -150,7 +150,9 @@ template <int N>
         midpoint<true>(k, p.xl[i], p.yl[i], p.xr[i], p.yr[i], s.x[i], s.y[i], s.z[i], s.parallax_ok[i], s.front_ok[i]);
       }
       break;
-    case StereoMethod::midpoint:  // NOLINT(bugprone-branch-clone): not pseudoinverse's loop; clang-tidy 14 compares `omp simd` directives without their loops
+    // NOLINTNEXTLINE(bugprone-branch-clone): not pseudoinverse's loop; clang-tidy 14 (with
+    // -fopenmp-simd) compares `omp simd` directives without the loops they carry
+    case StereoMethod::midpoint:
       HEADKIT_SIMD
       for (int i = 0; i < N; ++i) {
         midpoint<true>(k, p.xl[i], p.yl[i], p.xr[i], p.yr[i], s.x[i], s.y[i], s.z[i], s.parallax_ok[i], s.front_ok[i]);

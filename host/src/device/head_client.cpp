@@ -67,7 +67,8 @@ HeadStatus HeadClient::status_of(const TelemetrySample& s) const {
     x.position_deg = deg_of_steps(s.telemetry.position[a]);
     x.velocity_dps = protocol::dps_of_telemetry_velocity(s.telemetry.velocity[a]);
     x.following_error_deg = protocol::deg_of_following_error(s.telemetry.following_error[a]);
-    x.effort_percent = s.telemetry.effort[a];  // NOLINT(bugprone-signed-char-misuse): int8_t is a signed percentage, not a character
+    // NOLINTNEXTLINE(bugprone-signed-char-misuse): int8_t is a signed percentage, not a character
+    x.effort_percent = s.telemetry.effort[a];
     x.state = static_cast<AxisState>(s.telemetry.state[a]);
   }
   for (int c = 0; c < kFaultCodeCount; ++c) {

@@ -56,8 +56,10 @@ constexpr GainField check_gains(const AxisGains& g, const AxisModel& m, const Ga
   // Written so that NaN fails every test.
   const float w_v = g.velocity_kp_Nms / m.inertia_kgm2;
   if (!(w_v >= b.min_velocity_bandwidth_rad_s && w_v <= b.max_velocity_bandwidth_rad_s)) return GainField::velocity_kp;
-  if (!(g.position_kp_per_s >= w_v / kPositionKpMinDivisor && g.position_kp_per_s <= w_v / 2.0f)) return GainField::position_kp;
-  if (!(g.velocity_ki_Nm_per_rad >= 0.0f && g.velocity_ki_Nm_per_rad <= g.velocity_kp_Nms * w_v / kIntegratorCornerMaxDivisor)) {
+  if (!(g.position_kp_per_s >= w_v / kPositionKpMinDivisor && g.position_kp_per_s <= w_v / 2.0f))
+    return GainField::position_kp;
+  if (!(g.velocity_ki_Nm_per_rad >= 0.0f &&
+        g.velocity_ki_Nm_per_rad <= g.velocity_kp_Nms * w_v / kIntegratorCornerMaxDivisor)) {
     return GainField::velocity_ki;
   }
   if (!(g.acceleration_ff >= 0.0f && g.acceleration_ff <= 2.0f)) return GainField::acceleration_ff;

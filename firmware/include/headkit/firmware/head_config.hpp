@@ -17,7 +17,7 @@ inline constexpr int kAxisCount = protocol::kAxes;  // the wire's
 // An unstable loop swings the following error across +-0.15 deg: beyond what a settling
 // saccade overshoots (target <= 0.1 deg), ...
 inline constexpr float kOscillationError_deg = 0.15f;
-inline constexpr uint32_t kOscillationHalfCycles = 8;  // ... 4 full cycles, not one overshoot ...
+inline constexpr uint32_t kOscillationHalfCycles = 8;   // ... 4 full cycles, not one overshoot ...
 inline constexpr uint32_t kOscillationWindow_ms = 200;  // ... within 200 ms: 20 Hz or faster
 // A runaway: the measured speed 30 % above the board's saccade speed, a margin over what
 // the feedback adds to a saccade's reference.
@@ -28,10 +28,10 @@ inline constexpr float kOverspeedRatio = 1.3f;
 // where differencing counts at 10 kHz would step it by 0.7 rad/s a count; its bandwidth
 // also bounds the velocity loop's (gain_bounds.hpp).
 inline constexpr float kObserverBandwidth_rad_s = 3000.0f;
-inline constexpr float kAltitudeLimit_deg = 45.0f;  // the default soft limits (docs/conventions.md): alt +-45 deg ...
-inline constexpr float kAzimuthLimit_deg = 40.0f;   // ... and each azimuth +-40 deg
-inline constexpr uint32_t kLoopRate_hz = 10000;     // 10 kHz: the rate the shipped tuning is measured at
-inline constexpr uint32_t kWatchdog_ms = 250;       // host silent 250 ms while moving: 2.5x its 100 ms ping period
+inline constexpr float kAltitudeLimit_deg = 45.0f;   // default soft limits: alt +-45 deg ...
+inline constexpr float kAzimuthLimit_deg = 40.0f;    // ... and each azimuth +-40 deg
+inline constexpr uint32_t kLoopRate_hz = 10000;      // 10 kHz: the rate the shipped tuning is measured at
+inline constexpr uint32_t kWatchdog_ms = 250;        // 2.5x the host's 100 ms keepalive
 inline constexpr uint32_t kPursuitTimeout_ms = 100;  // no pursuit target for 100 ms: controlled stop
 inline constexpr float kStallError_deg = 3.0f;       // a following error of 3 deg ...
 inline constexpr uint32_t kStall_ms = 100;           // ... held 100 ms (saccades settle in 38-100 ms)
@@ -55,7 +55,7 @@ struct HeadConfig {
   // An unstable loop (OscillationMonitor): the following error swinging across +-this ...
   float oscillation_error_rad = kOscillationError_deg * kPi_f / 180.0f;
   uint32_t oscillation_half_cycles = kOscillationHalfCycles;  // ... this many times ...
-  uint32_t oscillation_window_ms = kOscillationWindow_ms;  // ... within this: oscillation fault
+  uint32_t oscillation_window_ms = kOscillationWindow_ms;     // ... within this: oscillation fault
   // A runaway: the measured speed beyond this share of the board's saccade speed.
   float overspeed_ratio = kOverspeedRatio;
 };
