@@ -150,8 +150,9 @@ template <int N>
         midpoint<true>(k, p.xl[i], p.yl[i], p.xr[i], p.yr[i], s.x[i], s.y[i], s.z[i], s.parallax_ok[i], s.front_ok[i]);
       }
       break;
-    // NOLINTNEXTLINE(bugprone-branch-clone): not pseudoinverse's loop; clang-tidy 14 (with
-    // -fopenmp-simd) compares `omp simd` directives without the loops they carry
+    // Not the same loop as pseudoinverse's: clang-tidy 14 (with -fopenmp-simd) compares
+    // `omp simd` directives without the loops they carry.
+    // NOLINTNEXTLINE(bugprone-branch-clone): a false positive, as above
     case StereoMethod::midpoint:
       HEADKIT_SIMD
       for (int i = 0; i < N; ++i) {
