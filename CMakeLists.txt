@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.22)
 project(headkit VERSION 0.6.0 LANGUAGES CXX C
         DESCRIPTION "Kinematics, fixed-point head math and firmware for a two-camera robot head on a PUMA arm")

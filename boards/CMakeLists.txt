@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # boards/: one folder per board, plus the plant model the boards without motors share.
 #   sim          the core built natively against the plant, served on a pty (headkit-sim)
 #   qemu-an386   the Cortex-M4F image with the plant inside, under qemu-system-arm

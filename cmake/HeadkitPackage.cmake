@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Installs headkitConfig.cmake (find_package(headkit) -> headkit::host) and headkit.pc.
 include(CMakePackageConfigHelpers)
 include(GNUInstallDirs)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Strict warnings for the project's own targets only (never for Eigen, GoogleTest, ...).
 add_library(headkit_warnings INTERFACE)
 target_compile_options(headkit_warnings INTERFACE

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Debian's arm-none-eabi-gcc (gcc-arm-none-eabi + libnewlib + libstdc++-arm-none-eabi-newlib).
 # HEADKIT_ARM_CPU picks the core: cortex-m4 (default, with FPU), cortex-m3, cortex-m0plus.
 set(CMAKE_SYSTEM_NAME Generic)

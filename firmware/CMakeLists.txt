@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # firmware/: the portable control core (servo loops, trajectories, supervisor, commands)
 # against a small board interface (include/headkit/firmware/board.hpp). Float control:
 # every board this build targets has an FPU (Cortex-M4F); see README for M0+/M3.

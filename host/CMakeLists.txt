@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # host/: the host library on Eigen. Linked into vision programs as headkit::host.
 
 add_library(headkit_host

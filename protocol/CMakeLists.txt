@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # protocol/: the portable frame codec (COBS, CRC-32C, header), the message schema, the
 # reliability rules and the firmware endpoint, used by the firmware, the simulator and
 # the host alike. Freestanding: no heap, exceptions or OS.

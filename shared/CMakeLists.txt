@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # shared/: freestanding C++17 used by the firmware and the host alike: fixed-point types,
 # binary angles, integer sin/cos/atan2/asin/sqrt/reciprocal, the head's geometry, encoder
 # conversions. No heap, exceptions, RTTI, libm, Eigen or OS.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # usage: arm-size-report.sh SHARED_LIBRARY COST_ELF
 # Code size of shared/ on the Cortex-M4: the library as a whole (arm-none-eabi-size), and
 # per function, read from the cost image where each computation is linked exactly once.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # usage: tools/flash-stm32.sh [IMAGE.elf]
 # Writes the head controller image to an STM32F405 through an ST-LINK probe, verifies it
 # and resets the board: with openocd (Debian: openocd) when installed, else st-flash

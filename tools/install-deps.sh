@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs from Debian's archive whatever headkit needs and the machine lacks. Run as root
 # (or with sudo available). Quiet and quick when everything is already there.
 #   tools/install-deps.sh            build, test and cross-build dependencies

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Cost of the shared fixed-point code on a Cortex-M4: code size per function and in all,
 # and instructions per call under qemu-system-arm -icount shift=0 (one instruction = one
 # virtual ns; repeatable to the instruction), beside single-precision float on the FPU.

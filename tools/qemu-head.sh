@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # usage: tools/qemu-head.sh [--icount] [IMAGE.elf]
 # Runs the head controller's Cortex-M4 image (boards/qemu-an386, with the plant models
 # inside) under qemu-system-arm -M mps2-an386, its UART on a pseudo-terminal. The first

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Set-up and main job in one: install what is missing from Debian, build (Release), and
 # run the main job, `headkit session`: a vision-style session on the head (with no head
 # attached, the Cortex-M4 image under QEMU, or headkit-sim where QEMU is missing): fixate

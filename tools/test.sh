@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The whole test suite: install what is missing, then
 #   house: every C/C++ file as .clang-format lays it out, every source, script and CMake
 #      file with its SPDX licence line (the layers' include rule is a ctest, in 1 and 2);

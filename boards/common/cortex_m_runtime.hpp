@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What every Cortex-M image does before main(): copy .data from flash, clear .bss, give
 // the FPU's coprocessors full access (before any float code), run static constructors.
 // The linker scripts of boards/* define the symbols.

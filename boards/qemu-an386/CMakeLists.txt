@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # mps2-an386 (Cortex-M4F) as QEMU models it: startup, vector table, linker script, UART0
 # (polled, or receiving by interrupt), SysTick timing and semihosting exit. Test and
 # measurement images link this; headkit_head_qemu is the head controller itself.

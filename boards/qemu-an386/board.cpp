@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "board.hpp"
 
 namespace headkit::board {
@@ -160,7 +161,6 @@ bool uart_try_write(uint8_t byte) {
 }
 
 extern "C" void headkit_systick_handler() { g_systick_wraps = g_systick_wraps + 1; }
-
 
 extern "C" void headkit_uart0_rx_handler() {
   // Clear first, then drain: a byte landing after the drain raises the interrupt again

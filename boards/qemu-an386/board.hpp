@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The mps2-an386 board as QEMU models it: CMSDK UART0, SysTick, and semihosting exit.
 // Polled and minimal: enough for test and measurement images.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head controller image for mps2-an386 under QEMU: the firmware core, exactly as on a
 // real board, with the three gearmotor plants inside the image standing in for the
 // motors (the board model has none). UART0 receives by interrupt. SysTick wakes the core

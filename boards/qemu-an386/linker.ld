@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* mps2-an386 (Cortex-M4F) under qemu-system-arm: 4 MiB code RAM at 0, 4 MiB data RAM at
    0x20000000 (the AN386 memory map QEMU models). -kernel loads this ELF's segments where they say. */
 MEMORY

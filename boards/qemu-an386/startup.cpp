@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Reset and the vector table for mps2-an386: copy .data, clear .bss, enable the FPU
 // (before any float code), run static constructors, main(), then exit QEMU.
 #include <stdint.h>
@@ -32,7 +33,10 @@ __attribute__((section(".vectors"), used)) const void* const headkit_vectors[18]
     reinterpret_cast<const void*>(&headkit_fault),  // MemManage
     reinterpret_cast<const void*>(&headkit_fault),  // BusFault
     reinterpret_cast<const void*>(&headkit_fault),  // UsageFault
-    nullptr, nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     reinterpret_cast<const void*>(&headkit_fault),  // SVCall
     reinterpret_cast<const void*>(&headkit_fault),  // DebugMonitor
     nullptr,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The native simulator: the firmware core against three plant models, as a library (tests,
 # the servo benchmark) and as headkit-sim (real time, serving the protocol on a pty).
 add_library(headkit_sim STATIC src/simulated_head.cpp)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The real head controller: STM32F405 (Cortex-M4F, 168 MHz). Builds in every Cortex-M4
 # cross build; the build prints flash and RAM use and fails beyond the head's budget
 # (64 KiB flash, 16 KiB RAM). Flash it with tools/flash-stm32.sh (openocd or st-flash).

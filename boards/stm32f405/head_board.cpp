@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "head_board.hpp"
 
 #include "registers.hpp"
@@ -23,10 +24,10 @@ void pin_mode(char port, int pin, uint32_t mode, uint32_t alternate = 0) {
 }
 
 void encoder_timer(Timer& t) {
-  t.smcr = 3u;                   // encoder mode 3: count on both edges of both inputs (x4)
+  t.smcr = 3u;                                        // encoder mode 3: count on both edges of both inputs (x4)
   t.ccmr1 = 1u | (1u << 8) | (3u << 4) | (3u << 12);  // CC1S = TI1, CC2S = TI2, input filter
   t.ccer = 0;
-  t.arr = 0xFFFFFFFFu;           // TIM2 counts 32 bits; TIM3/4 take 0xFFFF of it
+  t.arr = 0xFFFFFFFFu;  // TIM2 counts 32 bits; TIM3/4 take 0xFFFF of it
   t.cnt = 0;
   t.cr1 = 1u;
 }
@@ -36,9 +37,9 @@ Timer& encoder(int axis) { return axis == 0 ? tim2() : axis == 1 ? tim3() : tim4
 }  // namespace
 
 void HeadBoard::init(uint32_t loop_rate_hz) {
-  rcc().ahb1enr |= (1u << 0) | (1u << 1) | (1u << 2) | (1u << 21);        // GPIOA, B, C, DMA1
+  rcc().ahb1enr |= (1u << 0) | (1u << 1) | (1u << 2) | (1u << 21);              // GPIOA, B, C, DMA1
   rcc().apb1enr |= (1u << 0) | (1u << 1) | (1u << 2) | (1u << 4) | (1u << 17);  // TIM2,3,4,6, USART2
-  rcc().apb2enr |= 1u << 0;                                               // TIM1
+  rcc().apb2enr |= 1u << 0;                                                     // TIM1
 
   // Bridges: PWM on TIM1 CH1-3, direction and enable on port B, all off to start.
   const int pwm_pins[] = {8, 9, 10}, control_pins[] = {0, 1, 2, 12, 13, 14};
@@ -71,7 +72,7 @@ void HeadBoard::init(uint32_t loop_rate_hz) {
   pin_mode('A', 2, 2, 7), pin_mode('A', 3, 2, 7);
   Usart& u = usart2();
   u.brr = (45u << 4) | 9u;
-  u.cr3 = (1u << 6) | (1u << 7);  // DMA receive and transmit
+  u.cr3 = (1u << 6) | (1u << 7);               // DMA receive and transmit
   u.cr1 = (1u << 13) | (1u << 3) | (1u << 2);  // enable, TX, RX
   DmaStream& rx = dma1().stream[5];
   rx.par = reinterpret_cast<uint32_t>(&u.dr);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head controller on an STM32F405 (168 MHz Cortex-M4F):
 //   TIM1 CH1-3 (PA8, PA9, PA10): 20 kHz PWM for the three H-bridges (alt, az_left,
 //     az_right), direction on PB0-PB2, bridge enable on PB12-PB14; the bridges are

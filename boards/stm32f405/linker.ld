@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* STM32F405RG: 1 MiB flash at 0x08000000, 128 KiB SRAM at 0x20000000 (the 64 KiB CCM at
    0x10000000 is left unused). The head's budget is far smaller (64 KiB / 16 KiB): the
    build prints the use and fails beyond it (size_check.sh). */

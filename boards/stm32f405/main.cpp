@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head controller firmware for the STM32F405 board: the control core on the real
 // peripherals. The tick interrupt only counts; the main loop takes what the UART's DMA
 // received, runs each due control tick, and sleeps until the next interrupt.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The STM32F405 peripherals this board uses, as register blocks at their addresses
 // (RM0090, Reference manual STM32F405/415 ...). Only what the head needs.
 #pragma once
@@ -38,7 +39,9 @@ struct Dwt {
 
 inline Rcc& rcc() { return *reinterpret_cast<Rcc*>(0x40023800u); }
 inline Flash& flash() { return *reinterpret_cast<Flash*>(0x40023C00u); }
-inline Gpio& gpio(char port) { return *reinterpret_cast<Gpio*>(0x40020000u + 0x400u * static_cast<uint32_t>(port - 'A')); }
+inline Gpio& gpio(char port) {
+  return *reinterpret_cast<Gpio*>(0x40020000u + 0x400u * static_cast<uint32_t>(port - 'A'));
+}
 inline Timer& tim1() { return *reinterpret_cast<Timer*>(0x40010000u); }
 inline Timer& tim2() { return *reinterpret_cast<Timer*>(0x40000000u); }
 inline Timer& tim3() { return *reinterpret_cast<Timer*>(0x40000400u); }

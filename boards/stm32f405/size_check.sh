@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # usage: size_check.sh IMAGE.elf FLASH_BUDGET_BYTES RAM_BUDGET_BYTES
 # Prints the image's flash and RAM use (RAM: .data + .bss + the stack) and fails beyond
 # the budget.

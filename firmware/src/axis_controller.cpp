@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/firmware/axis_controller.hpp"
 
 namespace headkit::firmware {
@@ -22,8 +23,9 @@ void AxisController::configure(const AxisModel& model, const AxisGains& gains, f
 
 ControlOutput AxisController::update(const Reference& ref, float position_rad, float velocity_rad_s,
                                      const VelocityBounds& bounds) {
-  const float velocity_command = clamp(ref.velocity_rad_s + gains_.position_kp_per_s * (ref.position_rad - position_rad),
-                                       bounds.min_rad_s, bounds.max_rad_s);
+  const float velocity_command = clamp(
+      ref.velocity_rad_s + gains_.position_kp_per_s * (ref.position_rad - position_rad), bounds.min_rad_s,
+      bounds.max_rad_s);
   const float velocity_error = velocity_command - velocity_rad_s;
 
   // Feed-forward from the model: what the reference needs, so feedback only corrects.

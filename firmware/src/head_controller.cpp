@@ -1,8 +1,9 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/firmware/head_controller.hpp"
 
 #include "headkit/firmware/pursuit_governor.hpp"
-#include "headkit/shared/time_optimal.hpp"
 #include "headkit/shared/encoder.hpp"
+#include "headkit/shared/time_optimal.hpp"
 #include "headkit/shared/version.hpp"
 
 #include <math.h>
@@ -700,7 +701,8 @@ NakReason HeadController::command(const Enable& m) {
     // limit it may only come back in.
     const float p = a.observer.position();
     a.ref = {p, 0, 0};
-    a.reach = {p < a.config.soft.min_rad ? p : a.config.soft.min_rad, p > a.config.soft.max_rad ? p : a.config.soft.max_rad};
+    a.reach = {p < a.config.soft.min_rad ? p : a.config.soft.min_rad,
+               p > a.config.soft.max_rad ? p : a.config.soft.max_rad};
     a.controller.reset();
     a.oscillation.reset();
     a.stuck_ticks = a.stuck_hard_ticks = a.stall_ticks = a.drive_ticks = 0;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/firmware/oscillation_monitor.hpp"
 
 namespace headkit::firmware {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/firmware/pursuit_governor.hpp"
 
 #include <math.h>

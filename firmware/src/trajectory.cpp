@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/firmware/trajectory.hpp"
 
 #include <math.h>
@@ -81,7 +82,8 @@ TrajectoryPoint TrapezoidalTrajectory::at(float t) const {
   if (t1 < cruise_time_) return {p1 + cruise_velocity_ * t1, cruise_velocity_, 0};
   const float p2 = p1 + cruise_velocity_ * cruise_time_;
   const float t2 = t1 - cruise_time_;
-  if (t2 < decel_time_) return {p2 + cruise_velocity_ * t2 + decel_ * t2 * t2 / 2, cruise_velocity_ + decel_ * t2, decel_};
+  if (t2 < decel_time_)
+    return {p2 + cruise_velocity_ * t2 + decel_ * t2 * t2 / 2, cruise_velocity_ + decel_ * t2, decel_};
   return {target_, 0, 0};
 }
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # `import headkit`: pybind11 bindings of the host library, built with the project. The
 # package directory (headkit/__init__.py and the _headkit module) is assembled in the
 # build tree, so PYTHONPATH=build/release/host/python works without installing.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/aiming.hpp"
 
 #include <cmath>
@@ -87,7 +88,8 @@ EyeAngles centre_pixel(const HeadGeometry& head, const Intrinsics& camera, Eye e
 EyeAngles centring_step_small_angle(const Intrinsics& camera, const Pixel& pixel) {
   const Eigen::Vector2d off = camera.centred(pixel);
   // Right of centre -> turn right (+az); below centre -> look down (-alt).
-  return {-deg_to_rad(off.y() / camera.measured_pixels_per_deg_y), deg_to_rad(off.x() / camera.measured_pixels_per_deg_x)};
+  return {-deg_to_rad(off.y() / camera.measured_pixels_per_deg_y),
+          deg_to_rad(off.x() / camera.measured_pixels_per_deg_x)};
 }
 
 }  // namespace headkit

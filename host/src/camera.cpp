@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/camera.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "headkit/angles.hpp"
 #include "cpu_dispatch.hpp"
+#include "headkit/angles.hpp"
 #include "headkit/error.hpp"
 
 namespace headkit {
@@ -51,14 +52,11 @@ Eigen::Vector3d Intrinsics::ray_through(const Pixel& pixel) const {
 double Intrinsics::x_offset_px_of_angle(double angle_rad) const { return focal_px * std::tan(angle_rad); }
 double Intrinsics::y_offset_px_of_angle(double angle_rad) const { return focal_px * aspect * std::tan(angle_rad); }
 double Intrinsics::angle_of_x_offset(double x_offset_px) const { return std::atan(x_offset_px / focal_px); }
-double Intrinsics::angle_of_y_offset(double y_offset_px) const {
-  return std::atan(y_offset_px / (focal_px * aspect));
-}
+double Intrinsics::angle_of_y_offset(double y_offset_px) const { return std::atan(y_offset_px / (focal_px * aspect)); }
 double Intrinsics::model_pixels_per_deg_x() const { return focal_px * deg_to_rad(1.0); }
 double Intrinsics::model_pixels_per_deg_y() const { return focal_px * aspect * deg_to_rad(1.0); }
 
 namespace {
-
 
 // Returns the index of the first point at or behind the lens plane, or -1. Branch-free in
 // the loop so it vectorizes; every pixel is written.
@@ -90,10 +88,9 @@ void project_batch(const Intrinsics& camera, const RigidTransform& world_to_came
   const Eigen::Matrix3d& r = world_to_camera.rotation();
   const Eigen::Vector3d& t = world_to_camera.translation();
   const double fx = camera.focal_px, fy = camera.focal_px * camera.aspect;
-  const double m[14] = {fx * r(0, 0), fx * r(0, 1), fx * r(0, 2), fx * t.x(),
-                        fy * r(1, 0), fy * r(1, 1), fy * r(1, 2), fy * t.y(),
-                        r(2, 0),      r(2, 1),      r(2, 2),      t.z(),
-                        camera.centre_x_px, camera.centre_y_px};
+  const double m[14] = {fx * r(0, 0), fx * r(0, 1), fx * r(0, 2),       fx * t.x(),        fy * r(1, 0),
+                        fy * r(1, 1), fy * r(1, 2), fy * t.y(),         r(2, 0),           r(2, 1),
+                        r(2, 2),      t.z(),        camera.centre_x_px, camera.centre_y_px};
   Eigen::Index bad = -1;
   if (points_mm.outerStride() == 3 && pixels.outerStride() == 2) {
     bad = project_points(m, points_mm.data(), pixels.data(), points_mm.cols());

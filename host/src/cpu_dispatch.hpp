@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Internal: HEADKIT_CPU_CLONES builds a hot function twice on x86-64, for the baseline
 // (no -march=native in the default build) and for x86-64-v3 (AVX2 + FMA), and lets the
 // loader pick by the CPU it runs on. Sanitizer builds keep one version.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/fixed_point.hpp"
 
 #include <cmath>
@@ -56,7 +57,8 @@ fx::Camera to_fixed(const Intrinsics& c) {
 
 fx::Vec3mm to_fixed(const Point<Flange>& p) {
   if (!p.vector().allFinite()) throw InvalidArgument("the point has a non-finite coordinate");
-  return {fx::Millimetres::from_double(p.x()), fx::Millimetres::from_double(p.y()), fx::Millimetres::from_double(p.z())};
+  return {fx::Millimetres::from_double(p.x()), fx::Millimetres::from_double(p.y()),
+          fx::Millimetres::from_double(p.z())};
 }
 
 Point<Flange> from_fixed(const fx::Vec3mm& p) { return {p.x.to_double(), p.y.to_double(), p.z.to_double()}; }

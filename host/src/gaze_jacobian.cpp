@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/gaze_jacobian.hpp"
 
 #include <cmath>
@@ -42,8 +43,7 @@ Eigen::Matrix3d fixation_jacobian(const HeadGeometry& head, const Point<Flange>&
   return j;
 }
 
-Eigen::Matrix<double, 3, 6> flange_point_velocity_jacobian(const Pose<Lab, Flange>& flange,
-                                                           const Point<Lab>& target) {
+Eigen::Matrix<double, 3, 6> flange_point_velocity_jacobian(const Pose<Lab, Flange>& flange, const Point<Lab>& target) {
   // p_F = R^T (P - o)  =>  dp_F/dt = -R^T (v + w x (P - o)) = [-R^T, R^T [P - o]x] [v; w].
   const Eigen::Matrix3d rt = flange.rotation().transpose();
   Eigen::Matrix<double, 3, 6> m;

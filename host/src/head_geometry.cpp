@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/head_geometry.hpp"
 
 #include <cmath>
@@ -26,9 +27,7 @@ RigidTransform cam_pos_transform(const HeadGeometry& head, Eye eye, double alt_r
   const double ca = std::cos(alt_rad), sa = std::sin(alt_rad);
   const double cz = std::cos(az_rad), sz = std::sin(az_rad);
   Eigen::Matrix3d r;
-  r << cz, 0, sz,
-       sa * sz, ca, -sa * cz,
-      -ca * sz, sa, ca * cz;
+  r << cz, 0, sz, sa * sz, ca, -sa * cz, -ca * sz, sa, ca * cz;
   const double lx = head.az_offset_mm * sz, ly = head.alt_offset_mm, lz = head.az_offset_mm * cz;
   const Eigen::Vector3d t(head.eye_offset_mm(eye) + lx, head.neck_offset_mm + ca * ly - sa * lz, sa * ly + ca * lz);
   return {r, t};
@@ -47,8 +46,8 @@ EyeAngles cam_pos_angles(const HeadGeometry& head, Eye eye, const RigidTransform
   if (rotation_off > tolerance || position_off_mm > tolerance_mm) {
     std::ostringstream msg;
     msg << "not a CamPos of the " << eye_name(eye) << " eye: no (alt, az) produces it; the nearest, (alt "
-        << rad_to_deg(angles.alt_rad) << ", az " << rad_to_deg(angles.az_rad) << ") deg, is off by "
-        << position_off_mm << " mm in position and " << rotation_off << " in rotation";
+        << rad_to_deg(angles.alt_rad) << ", az " << rad_to_deg(angles.az_rad) << ") deg, is off by " << position_off_mm
+        << " mm in position and " << rotation_off << " in rotation";
     throw InvalidArgument(msg.str());
   }
   return angles;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/puma.hpp"
 
 #include <cmath>
@@ -21,7 +22,8 @@ RigidTransform wrist_frame(const PumaParameters& arm, const JointAngles& joints,
     if (!std::isfinite(q)) throw InvalidArgument("a joint angle is not finite");
   }
   RigidTransform t = arm.base.transform();
-  for (int i = 0; i < last_joint; ++i) t = t * dh_link(arm.joints[static_cast<std::size_t>(i)], joints.rad[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < last_joint; ++i)
+    t = t * dh_link(arm.joints[static_cast<std::size_t>(i)], joints.rad[static_cast<std::size_t>(i)]);
   return t;
 }
 

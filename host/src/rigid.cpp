@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/rigid.hpp"
 
 #include <cmath>
@@ -73,8 +74,8 @@ RigidTransform RigidTransform::from_matrix(const Eigen::Matrix4d& m, double tole
   const double orthonormality = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthonormality > tolerance) {
     std::ostringstream msg;
-    msg << "not a rigid transform: the rotation's columns are not orthonormal (off by "
-        << orthonormality << ", tolerance " << tolerance << ")";
+    msg << "not a rigid transform: the rotation's columns are not orthonormal (off by " << orthonormality
+        << ", tolerance " << tolerance << ")";
     throw InvalidArgument(msg.str());
   }
   if (r.determinant() < 0) throw InvalidArgument("not a rigid transform: the rotation is a reflection (det < 0)");

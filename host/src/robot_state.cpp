@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/robot_state.hpp"
 
 #include <cmath>
@@ -77,8 +78,8 @@ std::ostream& operator<<(std::ostream& os, const Camera& c) {
 }
 
 std::ostream& operator<<(std::ostream& os, const HeadConfig& h) {
-  os << "head: " << h.angles() << "\n  geometry: " << h.geometry() << "\n  left " << h.camera(Eye::left)
-     << "\n  right " << h.camera(Eye::right) << "\n";
+  os << "head: " << h.angles() << "\n  geometry: " << h.geometry() << "\n  left " << h.camera(Eye::left) << "\n  right "
+     << h.camera(Eye::right) << "\n";
   return os << h.cam_pos<Eye::left>() << "\n" << h.cam_pos<Eye::right>() << "\n";
 }
 

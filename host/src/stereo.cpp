@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/stereo.hpp"
 
 #include <cmath>
@@ -98,7 +99,8 @@ void StereoRig::fill_kernel() {
   set_min_parallax(min_parallax_rad_);
 }
 
-StereoStatus StereoRig::solve(StereoMethod method, const Pixel& left, const Pixel& right, Eigen::Vector3d& point) const {
+StereoStatus StereoRig::solve(StereoMethod method, const Pixel& left, const Pixel& right,
+                              Eigen::Vector3d& point) const {
   // The same kernel as the batch, for one point.
   const double left_xy[2] = {left.x(), left.y()}, right_xy[2] = {right.x(), right.y()};
   double xyz[3];
@@ -168,8 +170,8 @@ Eigen::Index StereoRig::triangulate_batch(StereoMethod method, const Eigen::Ref<
                                           Eigen::Ref<Eigen::Matrix3Xd> points, StereoStatus* status) const {
   if (left.cols() != right.cols() || points.cols() != left.cols()) {
     throw InvalidArgument("triangulate_batch: " + std::to_string(left.cols()) + " left pixels, " +
-                          std::to_string(right.cols()) + " right pixels and room for " +
-                          std::to_string(points.cols()) + " points must all be equal");
+                          std::to_string(right.cols()) + " right pixels and room for " + std::to_string(points.cols()) +
+                          " points must all be equal");
   }
   constexpr int b = detail::kStereoBlock;
   const Eigen::Index n = left.cols();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "stereo_kernels.hpp"
 
 #include "cpu_dispatch.hpp"
@@ -62,8 +63,7 @@ struct Solved {
 // parallax test (all the pseudoinverse needs).
 template <bool kFull>
 [[gnu::always_inline]] inline void midpoint(const StereoKernel& k, double xl, double yl, double xr, double yr,
-                                            double& x, double& y, double& z, double& parallax_ok,
-                                            double& front_ok) {
+                                            double& x, double& y, double& z, double& parallax_ok, double& front_ok) {
   const double* __restrict ml = k.left.ray;
   const double* __restrict mr = k.right.ray;
   const double lx = ml[0] * xl + ml[1] * yl + ml[2];

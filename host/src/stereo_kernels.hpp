@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Internal: the per-point arithmetic of the three stereo methods, written over blocks of
 // points in structure-of-arrays form with no branches, so the compiler keeps several
 // points in flight and vectorizes them. StereoRig fills the constants (StereoKernel, in

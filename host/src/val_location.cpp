@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/val_location.hpp"
 
 #include <cmath>
@@ -15,9 +16,7 @@ namespace {
 // Z along LAB -Y). Exact entries rather than cos(pi/2), which is 6e-17, not 0.
 Eigen::Matrix3d t6_zero_orientation() {
   Eigen::Matrix3d r;
-  r << 0, 1, 0,
-       0, 0, -1,
-      -1, 0, 0;
+  r << 0, 1, 0, 0, 0, -1, -1, 0, 0;
   return r;
 }
 
@@ -65,8 +64,7 @@ ValLocation location_from_absolute(const Eigen::Matrix3d& r, const Eigen::Vector
 
 }  // namespace
 
-ValLocation ValLocation::from_degrees(double x_mm, double y_mm, double z_mm, double o_deg, double a_deg,
-                                      double t_deg) {
+ValLocation ValLocation::from_degrees(double x_mm, double y_mm, double z_mm, double o_deg, double a_deg, double t_deg) {
   return {x_mm, y_mm, z_mm, deg_to_rad(o_deg), deg_to_rad(a_deg), deg_to_rad(t_deg)};
 }
 
@@ -95,8 +93,8 @@ ValLocation location_of(const Pose<Lab, Tool>& tool) {
 
 Pose<T6, Tool> tool_transform(const ValLocation& rel) {
   require_finite(rel, "the tool location");
-  return Pose<T6, Tool>(
-      RigidTransform(relative_rotation(rel.o_rad, rel.a_rad, rel.t_rad), Eigen::Vector3d(rel.x_mm, rel.y_mm, rel.z_mm)));
+  return Pose<T6, Tool>(RigidTransform(relative_rotation(rel.o_rad, rel.a_rad, rel.t_rad),
+                                       Eigen::Vector3d(rel.x_mm, rel.y_mm, rel.z_mm)));
 }
 
 ValLocation relative_location_of(const Pose<T6, Tool>& tool) {
@@ -123,9 +121,7 @@ ValLocation flange_tool_location() {
 Pose<T6, Flange> flange_in_t6() {
   // Rx(180) Rz(-90) with exact entries: X_F = Y_T6, Y_F = X_T6, Z_F = -Z_T6.
   Eigen::Matrix3d r;
-  r << 0, 1, 0,
-       1, 0, 0,
-       0, 0, -1;
+  r << 0, 1, 0, 1, 0, 0, 0, 0, -1;
   return Pose<T6, Flange>(RigidTransform(r, Eigen::Vector3d::Zero()));
 }
 
@@ -142,8 +138,8 @@ Pose<Lab, Flange> flange_in_lab(const ValLocation& tool_location, const Pose<T6,
 std::ostream& operator<<(std::ostream& os, const ValLocation& loc) {
   const auto v = loc.to_degrees();
   std::ostringstream s;
-  s << std::fixed << std::setprecision(3) << "X " << v[0] << "  Y " << v[1] << "  Z " << v[2] << " mm   O "
-    << v[3] << "  A " << v[4] << "  T " << v[5] << " deg";
+  s << std::fixed << std::setprecision(3) << "X " << v[0] << "  Y " << v[1] << "  Z " << v[2] << " mm   O " << v[3]
+    << "  A " << v[4] << "  T " << v[5] << " deg";
   return os << s.str();
 }
 

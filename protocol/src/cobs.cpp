@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/protocol/cobs.hpp"
 
 namespace headkit::protocol {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Builds the firmware endpoint with a minimal handler in the freestanding flags (and for
 // Cortex-M under the ARM preset), so a hosted-only construct in it fails the build.
 #include "headkit/protocol/firmware_endpoint.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/protocol/frame.hpp"
 
 #include "headkit/protocol/cobs.hpp"
@@ -24,8 +25,7 @@ uint32_t get_u32(const uint8_t* p) {
 
 }  // namespace
 
-size_t encode_frame(const FrameHeader& h, const uint8_t* payload, size_t payload_size, uint8_t* wire,
-                    size_t capacity) {
+size_t encode_frame(const FrameHeader& h, const uint8_t* payload, size_t payload_size, uint8_t* wire, size_t capacity) {
   if (payload_size > kMaxPayloadSize) return 0;
   uint8_t raw[kMaxFrameSize];
   raw[0] = static_cast<uint8_t>((h.version << 4) | (h.flags & 0x0F));

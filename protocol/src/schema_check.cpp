@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Compile-time checks of the schema: every message fits one frame, and no two messages
 // share an id. A schema edit that breaks either fails the build on every target.
 #include "headkit/protocol/frame.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Pins, at compile time, constants other code derives from, and proves the constexpr
 // paths of shared/ evaluate in a freestanding build: a wrong table or constant fails the
 // build on every target.

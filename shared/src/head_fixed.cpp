@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/shared/head_fixed.hpp"
 
 namespace headkit::fx {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/shared/time_optimal.hpp"
 
 #include "headkit/shared/float_math.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Benchmarks: not pass/fail. OpenCV (libopencv-calib3d-dev) is optional and only used here,
 # as the yardstick for projection and triangulation.
 find_package(benchmark REQUIRED)

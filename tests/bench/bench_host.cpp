@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Host library per-point costs, beside OpenCV's equivalents when OpenCV is installed.
 // Not pass/fail: run it and read the ratio table it prints at the end. The machine's
 // speed drifts, so compare medians of interleaved repetitions:
@@ -7,8 +8,8 @@
 
 #include <cstdio>
 #include <map>
-#include <set>
 #include <random>
+#include <set>
 #include <string>
 
 #include "headkit/headkit.hpp"
@@ -153,7 +154,8 @@ void BM_Project_OpenCV(benchmark::State& state) {
   double worst = 0;
   Eigen::Matrix2Xd ours(2, kPoints);
   project_batch(Intrinsics{}, lab_to_left, s.lab_points, ours);
-  for (int i = 0; i < kPoints; ++i) worst = std::max(worst, std::hypot(image[i].x - ours(0, i), image[i].y - ours(1, i)));
+  for (int i = 0; i < kPoints; ++i)
+    worst = std::max(worst, std::hypot(image[i].x - ours(0, i), image[i].y - ours(1, i)));
   state.counters["max_diff_from_headkit_px"] = worst;
 }
 BENCHMARK(BM_Project_OpenCV);
@@ -243,9 +245,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::printf("  stereo pinv         %8.1f\n", cv_stereo / ns("BM_Stereo_Pinv_Headkit"));
     std::printf("  stereo midpoint     %8.1f\n", cv_stereo / ns("BM_Stereo_Midpoint_Headkit"));
     std::printf("  stereo optimal      %8.1f\n", cv_stereo / ns("BM_Stereo_Optimal_Headkit"));
-    std::printf("\nstereo accuracy over the same %d points (mm): noise-free worst, and RMS under 1 px noise\n", kPoints);
+    std::printf("\nstereo accuracy over the same %d points (mm): noise-free worst, and RMS under 1 px noise\n",
+                kPoints);
     for (const auto& [name, values] : accuracy_) {
-      std::printf("  %-32s %12.3g %12.4f\n", name.c_str(), values.at("exact_max_err_mm"), values.at("noisy_rms_err_mm"));
+      std::printf("  %-32s %12.3g %12.4f\n", name.c_str(), values.at("exact_max_err_mm"),
+                  values.at("noisy_rms_err_mm"));
     }
   }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Protocol costs: encode/decode throughput, framing overhead per message, and what a
 // 921600-baud link sustains (telemetry rate for three axes, command round trip).
 //   build/release/tests/bench/headkit_bench_protocol
@@ -66,8 +67,12 @@ struct NullHandler {
   void identify(Identify&) {}
   void stats(Stats&) {}
   void axis_model(uint8_t, AxisModelReport&) {}
-  template <class T> void setpoint(const T&, uint32_t) {}
-  template <class M> NakReason command(const M&) { return NakReason{}; }
+  template <class T>
+  void setpoint(const T&, uint32_t) {}
+  template <class M>
+  NakReason command(const M&) {
+    return NakReason{};
+  }
 };
 struct CountTx {
   size_t bytes = 0;
@@ -82,7 +87,8 @@ void BM_EndpointCommand(benchmark::State& state) {
   uint8_t p[kMaxPayloadSize], w[kMaxWireSize];
   IdentifyRequest hello;
   hello.host_schema_hash = kSchemaHash;
-  size_t n = encode_frame({kProtocolVersion, IdentifyRequest::kId, 0, kFlagSync, 0}, p, encode_payload(hello, p), w, sizeof w);
+  size_t n = encode_frame({kProtocolVersion, IdentifyRequest::kId, 0, kFlagSync, 0}, p, encode_payload(hello, p), w,
+                          sizeof w);
   for (size_t i = 0; i < n; ++i) fw.on_byte(w[i], 0);
   uint16_t seq = 1;
   SetGains g;
@@ -118,9 +124,10 @@ void print_link_figures() {
   SetGains g;
   Ack a;
   const size_t command = wire_size(g), ack = wire_size(a);
-  std::printf("  command round trip on the wire alone: %zu + %zu bytes = %.0f us (plus processing,\n"
-              "  BM_EndpointCommand, and the UART drivers' latency)\n",
-              command, ack, static_cast<double>(command + ack) * kBitsPerByte / kBaud * 1e6);
+  std::printf(
+      "  command round trip on the wire alone: %zu + %zu bytes = %.0f us (plus processing,\n"
+      "  BM_EndpointCommand, and the UART drivers' latency)\n",
+      command, ack, static_cast<double>(command + ack) * kBitsPerByte / kBaud * 1e6);
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 find_package(nlohmann_json 3 REQUIRED)
 # The CLI as a user runs it, and the tools' own pieces (svg_plot, the tuning plot writer).
 add_executable(headkit_cli_tests test_cli.cpp test_cli_tool.cpp test_cli_output.cpp test_svg_plot.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Running the headkit CLI from a test: its exit code and what it printed on each stream.
 // ctest runs test programs as parallel processes, so each call captures into files of
 // its own (process id and call number).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The CLI's contract: subcommands, JSON keys and values (held against the library), and
 // one-line errors with a non-zero exit for bad input.
 #include <gtest/gtest.h>
@@ -48,8 +49,9 @@ TEST(Cli, Loc2ToolAndTool2LocRoundTripWithNegativeNumbers) {
   const CliRun a = run("loc2tool 100 -200.5 300 -30 45 -170 --json");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const Eigen::Matrix4d m = matrix_of(a.json());
-  EXPECT_LT((m - tool_in_lab(ValLocation::from_degrees(100, -200.5, 300, -30, 45, -170)).matrix()).cwiseAbs().maxCoeff(),
-            1e-12);
+  EXPECT_LT(
+      (m - tool_in_lab(ValLocation::from_degrees(100, -200.5, 300, -30, 45, -170)).matrix()).cwiseAbs().maxCoeff(),
+      1e-12);
   const CliRun b = run("tool2loc " + row_major(m) + " --json");
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto loc = b.json().at("loc").get<std::vector<double>>();
@@ -79,7 +81,9 @@ TEST(Cli, CamposAndCamposAnglesRoundTrip) {
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const Eigen::Matrix4d m = matrix_of(a.json());
   EXPECT_LT((m - cam_pos_transform(HeadGeometry{}, Eye::right, deg_to_rad(-12.5), deg_to_rad(7.25)).matrix())
-                .cwiseAbs().maxCoeff(), 1e-12);
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
   const CliRun b = run("campos-angles right " + row_major(m) + " --json");
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_NEAR(b.json().at("alt").get<double>(), -12.5, 1e-9);
@@ -142,8 +146,8 @@ TEST(Cli, HumanOutputIsTheDefault) {
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"loc2tool", "tool2loc", "flange", "campos", "campos-angles", "fixate", "project", "stereo",
-                          "fk", "demo"}) {
+  for (const char* sub :
+       {"loc2tool", "tool2loc", "flange", "campos", "campos-angles", "fixate", "project", "stereo", "fk", "demo"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -196,7 +200,8 @@ TEST(Cli, DemoRecoversEveryTarget) {
   for (const auto& t : j.at("targets")) {
     EXPECT_NEAR(t.at("pixel_left").at(0).get<double>(), 255, 1e-6);
     EXPECT_NEAR(t.at("pixel_right").at(1).get<double>(), 255, 1e-6);
-    for (const char* m : {"pinv", "midpoint", "optimal"}) EXPECT_LT(t.at("stereo").at(m).at("error_mm").get<double>(), 1e-6);
+    for (const char* m : {"pinv", "midpoint", "optimal"})
+      EXPECT_LT(t.at("stereo").at(m).at("error_mm").get<double>(), 1e-6);
   }
 }
 

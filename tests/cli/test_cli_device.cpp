@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The device commands' contract against headkit-sim (started per test): status and move
 // --wait print the documented JSON; bad ports, missing --port and targets beyond a limit
 // fail with one line naming what was wrong.
@@ -10,8 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -23,9 +24,9 @@
 
 namespace {
 
+using headkit::cli_test::CliRun;
 using headkit::cli_test::run;
 using headkit::cli_test::slurp;
-using headkit::cli_test::CliRun;
 
 using headkit::cli::DeviceProcess;
 
@@ -136,7 +137,8 @@ TEST(CliDevice, FixateALabPointFromTheRobotsLocation) {
   ASSERT_EQ(pure.exit_code, 0) << pure.err;
   const auto p = nlohmann::json::parse(pure.out);
   const CliRun init = run("--json fixate 700 1500 900 --lab --loc 650 190.13 975 90 -90 0");
-  EXPECT_NEAR(nlohmann::json::parse(init.out)["alt"].get<double>(), p["alt"].get<double>(), 1e-9);  // INIT is the default
+  EXPECT_NEAR(nlohmann::json::parse(init.out)["alt"].get<double>(), p["alt"].get<double>(),
+              1e-9);  // INIT is the default
   const CliRun moved = run("--json fixate 700 1500 900 --lab --loc 650 190.13 1075 90 -90 0");
   ASSERT_EQ(moved.exit_code, 0) << moved.err;
   EXPECT_GT(std::fabs(nlohmann::json::parse(moved.out)["alt"].get<double>() - p["alt"].get<double>()), 1.0);
@@ -354,12 +356,14 @@ TEST(CliDevice, TuneMeasuresTheAxisIdentifiesItAndPlotsIt) {
   EXPECT_LT(std::fabs(j["step"]["steady_state_error_deg"].get<double>()), 0.05);
   EXPECT_LT(j["sine"]["rms_error_deg"].get<double>(), 0.05);
   // The simulator's plant is the nominal drive: the identification must find its inertia.
-  const double ratio = j["identified"]["inertia_kgm2"].get<double>() / j["identified"]["model_inertia_kgm2"].get<double>();
+  const double ratio = j["identified"]["inertia_kgm2"].get<double>() /
+                       j["identified"]["model_inertia_kgm2"].get<double>();
   EXPECT_NEAR(ratio, 1.0, 0.15);
   EXPECT_GT(j["identified"]["samples"].get<int>(), 500);
   // Suggested gains scale with the identified inertia; the position loop with the bandwidth only.
-  EXPECT_NEAR(j["suggested_gains"]["velocity_kp_Nms"].get<double>() / j["nominal_gains"]["velocity_kp_Nms"].get<double>(),
-              ratio, 1e-3);
+  EXPECT_NEAR(
+      j["suggested_gains"]["velocity_kp_Nms"].get<double>() / j["nominal_gains"]["velocity_kp_Nms"].get<double>(),
+      ratio, 1e-3);
   EXPECT_DOUBLE_EQ(j["suggested_gains"]["position_kp_per_s"].get<double>(), 250.0);
   EXPECT_TRUE(j["applied"].get<bool>());
   // The plot: an SVG with the five panels' eight lines.

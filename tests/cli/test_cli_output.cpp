@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The CLI's output contract (issue 12): no negative zero at the printed precision in any
 // text or JSON; a computed `fixate` says it only computed and whether the head's default
 // soft limits allow its angles; --help names the program.
@@ -52,7 +53,8 @@ TEST(CliOutput, NoNegativeZeroInAnyTextOrJson) {
         "flange " + loc + "--tool " + loc,
         "campos left " + small() + " " + small(),
         "campos right " + right_angle() + " " + small(),
-        "fk " + right_angle() + " " + small() + " " + right_angle() + " " + small() + " " + right_angle() + " " + small(),
+        "fk " + right_angle() + " " + small() + " " + right_angle() + " " + small() + " " + right_angle() + " " +
+            small(),
         "fixate " + small() + " -214.3 2000",
         "fixate " + small() + " -214.3 2000 --fixed",
         "project left " + small() + " " + small() + " -12.7 -214.3 1500",
@@ -68,7 +70,8 @@ TEST(CliOutput, NoNegativeZeroInAnyTextOrJson) {
     }
   }
   // The cases that printed -0.000000 and -0.0 before.
-  for (const char* c : {"campos left 0 0", "campos left 0 0 --json", "loc2tool 0 0 0 0 0 0 --json", "demo", "demo --json"}) {
+  for (const char* c :
+       {"campos left 0 0", "campos left 0 0 --json", "loc2tool 0 0 0 0 0 0 --json", "demo", "demo --json"}) {
     const CliRun r = run(c);
     ASSERT_EQ(r.exit_code, 0) << c << r.err;
     EXPECT_FALSE(has_negative_zero(r.out)) << c << "\n" << r.out;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // --tool X Y Z O A T (issue 12): the TOOL transform w.r.t. T6 that flange, fk, fixate --lab,
 // project --lab and stereo --lab use instead of NULLTOOL. Held against the library over
 // random tools and locations: a tool changes the answer exactly as RobotConfig::set_tool
@@ -70,7 +71,8 @@ TEST(CliTool, FlangeWithAToolIsTheLibrarysFlangeInLab) {
     // And a tool is not NULLTOOL: the answer moves.
     const Eigen::Matrix4d null = matrix_of(json_of("flange " + words(loc)));
     EXPECT_GT((got - null).cwiseAbs().maxCoeff(), 1.0) << i;
-    EXPECT_LT((matrix_of(json_of("flange " + words(loc) + "--tool " + words(kNullTool))) - null).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((matrix_of(json_of("flange " + words(loc) + "--tool " + words(kNullTool))) - null).cwiseAbs().maxCoeff(),
+              1e-12);
   }
 }
 
@@ -85,10 +87,12 @@ TEST(CliTool, ForwardKinematicsWithAToolIsTheLibrarys) {
     const ValLocation want = location_from_joints(PumaParameters::puma760(), JointAngles::from_degrees(joints),
                                                   tool_transform(ValLocation::from_degrees(tool)));
     // Compare the frames the locations name (O and T trade places near gimbal lock).
-    const Eigen::Matrix4d got_m = tool_in_lab(ValLocation::from_degrees({got[0], got[1], got[2], got[3], got[4], got[5]})).matrix();
+    const Eigen::Matrix4d got_m =
+        tool_in_lab(ValLocation::from_degrees({got[0], got[1], got[2], got[3], got[4], got[5]})).matrix();
     EXPECT_LT((got_m - tool_in_lab(want).matrix()).cwiseAbs().maxCoeff(), 1e-9) << i;
     const auto null = json_of("fk " + words(joints)).at("loc").get<std::vector<double>>();
-    const auto given_null = json_of("fk " + words(joints) + "--tool " + words(kNullTool)).at("loc").get<std::vector<double>>();
+    const auto given_null =
+        json_of("fk " + words(joints) + "--tool " + words(kNullTool)).at("loc").get<std::vector<double>>();
     for (std::size_t k = 0; k < 6; ++k) EXPECT_NEAR(given_null[k], null[k], 1e-9) << i;
   }
 }

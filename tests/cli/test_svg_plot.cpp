@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The tuning plot's SVG writer: ticks are 1-2-5 steps that cover or sit inside the range
 // as asked; points land where their values say; bad series are refused by name; text is
 // escaped.

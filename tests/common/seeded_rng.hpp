@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Seeded random inputs for every test suite, of any layer (this header includes nothing
 // of the project): a failure replays; HEADKIT_TEST_SEED overrides the seed.
 #pragma once

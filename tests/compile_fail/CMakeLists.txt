@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Frame safety is a compile-time property, so it is tested by compiling. Case 0 is built
 # with everything (the control: the file is otherwise fine); the wrong cases are built by
 # ctest, which passes only when the compiler rejects them for the frame mismatch.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Compiled once per HEADKIT_CASE. Case 0 is the control and must compile: a board feeds
 // bytes and ticks. Case 1 calls a protocol handler directly, which would skip the
 // endpoint's session and schema checks, and must be rejected (it is private).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Compiled once per HEADKIT_CASE. Case 0 is the control and must compile; every other
 // case mixes frames (or fixed-point units) and must be rejected by the compiler
 // (tests/compile_fail/CMakeLists.txt).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Installs the package into a scratch prefix and builds a tiny out-of-tree vision program
 # against it twice: with find_package(headkit) and with pkg-config; then builds
 # tools/examples/vision_program the same way and runs it against the installed

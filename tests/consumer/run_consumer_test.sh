@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # usage: run_consumer_test.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR CXX [CXXFLAGS [EXAMPLE_SOURCE]]
 # CONSUMER_SOURCE/device.cpp is built through pkg-config and run against the installed
 # headkit-sim; EXAMPLE_SOURCE (tools/examples/vision_program) is built with find_package

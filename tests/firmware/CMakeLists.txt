@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # firmware/ without a board: its tests link headkit::firmware (and so shared/ and
 # protocol/) only. The firmware on the simulated board is tests/servo.
 add_executable(headkit_firmware_tests test_trajectory.cpp test_oscillation_monitor.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // OscillationMonitor on synthetic following errors: a loop ringing at tens of Hz is found
 // within its window; a saccade's single overshoot, slow tracking error and noise inside
 // the band are not.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The saccade generator: reaches the target at rest, never exceeds its limits, takes the
 // time-optimal duration from rest, and handles any initial velocity.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 add_library(headkit_fixed_accuracy_measure STATIC measure.cpp)
 target_link_libraries(headkit_fixed_accuracy_measure PUBLIC headkit::host headkit::shared)
 headkit_strict(headkit_fixed_accuracy_measure)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "measure.hpp"
 
 #include <cmath>
@@ -35,7 +36,8 @@ struct Worst {
 std::uint64_t count(double base, double scale) { return static_cast<std::uint64_t>(base * scale) + 1; }
 
 fx::Vec3mm to_fixed(const Eigen::Vector3d& p) {
-  return {fx::Millimetres::from_double(p.x()), fx::Millimetres::from_double(p.y()), fx::Millimetres::from_double(p.z())};
+  return {fx::Millimetres::from_double(p.x()), fx::Millimetres::from_double(p.y()),
+          fx::Millimetres::from_double(p.z())};
 }
 Eigen::Vector3d to_double(const fx::Vec3mm& p) { return {p.x.to_double(), p.y.to_double(), p.z.to_double()}; }
 
@@ -67,7 +69,8 @@ std::vector<Measurement> measure_functions(double scale) {
       for (int j = 0; j < static_cast<int>(8 * scale) + 1; ++j) check((k << 16) | low(rng));
     }
     for (std::uint64_t i = 0; i < count(2e6, scale); ++i) check(any(rng));
-    out.push_back({"sin", "all 2^16 coarse angles x random low bits, + random 32-bit", sin_w.samples, sin_w.value, "", 2e-9});
+    out.push_back(
+        {"sin", "all 2^16 coarse angles x random low bits, + random 32-bit", sin_w.samples, sin_w.value, "", 2e-9});
     out.push_back({"cos", "as sin", cos_w.samples, cos_w.value, "", 2e-9});
   }
   {
@@ -86,12 +89,14 @@ std::vector<Measurement> measure_functions(double scale) {
       for (std::int32_t sy : {-1, 0, 1}) {
         for (std::int32_t sx : {-1, 0, 1}) {
           if (sx == 0 && sy == 0) continue;
-          w.add(angle_error(fx::atan2(sy * m, sx * m), std::atan2(static_cast<long_double>(sy) * m, static_cast<long_double>(sx) * m)));
+          w.add(angle_error(fx::atan2(sy * m, sx * m),
+                            std::atan2(static_cast<long_double>(sy) * m, static_cast<long_double>(sx) * m)));
         }
       }
     }
     w.add(angle_error(fx::atan2(-2147483647 - 1, -2147483647 - 1), std::atan2(-2147483648.0L, -2147483648.0L)));
-    out.push_back({"atan2", "random (y, x) of 1 to 31 bits each, axes, diagonals, INT32_MIN", w.samples, w.value, "rad", 5e-9});
+    out.push_back(
+        {"atan2", "random (y, x) of 1 to 31 bits each, axes, diagonals, INT32_MIN", w.samples, w.value, "rad", 5e-9});
   }
   {
     // Every 16-bit Q30 sine (k * 2^15) and random Q30 values.
@@ -195,14 +200,18 @@ std::vector<Measurement> measure_head(double scale) {
       to_px_x.add(std::abs(fx::x_offset_of_angle(fcam, a).to_double() - camera.x_offset_px_of_angle(a_exact)));
       to_px_y.add(std::abs(fx::y_offset_of_angle(fcam, a).to_double() - camera.y_offset_px_of_angle(a_exact)));
       const fx::Pixels off = fx::Pixels::from_raw(k * 512);  // -256 .. 256 px in 1/128 px steps
-      to_angle_x.add(std::abs(fx::angle_of_x_offset(fcam, off).to_radians() - camera.angle_of_x_offset(off.to_double())) *
-                     camera.focal_px);
-      to_angle_y.add(std::abs(fx::angle_of_y_offset(fcam, off).to_radians() - camera.angle_of_y_offset(off.to_double())) *
-                     camera.focal_px * camera.aspect);
+      to_angle_x.add(
+          std::abs(fx::angle_of_x_offset(fcam, off).to_radians() - camera.angle_of_x_offset(off.to_double())) *
+          camera.focal_px);
+      to_angle_y.add(
+          std::abs(fx::angle_of_y_offset(fcam, off).to_radians() - camera.angle_of_y_offset(off.to_double())) *
+          camera.focal_px * camera.aspect);
     }
-    out.push_back({"angle -> pixel x (f tan a)", "every 16-bit step of +-16 deg", to_px_x.samples, to_px_x.value, "px", 0.005});
+    out.push_back(
+        {"angle -> pixel x (f tan a)", "every 16-bit step of +-16 deg", to_px_x.samples, to_px_x.value, "px", 0.005});
     out.push_back({"angle -> pixel y (f s tan a)", "as above", to_px_y.samples, to_px_y.value, "px", 0.005});
-    out.push_back({"pixel -> angle x", "every 1/128 px of +-256 px, error as px", to_angle_x.samples, to_angle_x.value, "px", 0.005});
+    out.push_back({"pixel -> angle x", "every 1/128 px of +-256 px, error as px", to_angle_x.samples, to_angle_x.value,
+                   "px", 0.005});
     out.push_back({"pixel -> angle y", "as above", to_angle_y.samples, to_angle_y.value, "px", 0.005});
   }
   {
@@ -219,7 +228,8 @@ std::vector<Measurement> measure_head(double scale) {
       w.add(std::max(std::abs(new_alt.to_radians() - exact.alt_rad), std::abs(new_az.to_radians() - exact.az_rad)) *
             camera.focal_px);
     }
-    out.push_back({"centre a pixel (exact move)", "head +-40 deg, whole image; error as px", w.samples, w.value, "px", 0.005});
+    out.push_back(
+        {"centre a pixel (exact move)", "head +-40 deg, whole image; error as px", w.samples, w.value, "px", 0.005});
   }
   return out;
 }

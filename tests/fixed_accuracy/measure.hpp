@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Accuracy of the fixed-point code (shared/) against the host library's double (and long
 // double) results over the head's working range. Used by the tests, which hold each worst
 // case to its bound, and by headkit_fixed_accuracy, which prints the table in the docs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Prints the fixed-point accuracy table (Markdown) that docs/fixed-point.md carries:
 //   build/release/tests/fixed_accuracy/headkit_fixed_accuracy [scale]
 #include <cstdio>
@@ -11,8 +12,8 @@ int main(int argc, char** argv) {
   for (const auto& group : {headkit::accuracy::measure_functions(scale), headkit::accuracy::measure_head(scale)}) {
     for (const auto& m : group) {
       std::printf("| %s | %s | %llu | %.3g %s | %s%.3g %s |\n", m.name.c_str(), m.domain.c_str(),
-                  static_cast<unsigned long long>(m.samples), m.worst, m.unit.c_str(), m.bound == 0 ? "= " : "<= ",
-                  m.bound, m.unit.c_str());
+                  static_cast<unsigned long long>(m.samples), m.worst, m.unit.c_str(),
+                  m.bound == 0 ? "= " : "<= ", m.bound, m.unit.c_str());
     }
   }
   return 0;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Holds every fixed-point computation to its accuracy goal over its sweep (the same sweeps
 // headkit_fixed_accuracy prints for the docs).
 #include <gtest/gtest.h>

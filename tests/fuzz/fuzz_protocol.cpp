@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target over the receive path the firmware and host share: arbitrary bytes go
 // through COBS decoding, the frame decoder and the firmware endpoint (every message's
 // decoder and the command/setpoint rules). The sanitizers catch any overflow; the checks

@@ -1,6 +1,8 @@
+// SPDX-License-Identifier: MIT
 // Writes the fuzz corpus's seeds: one valid frame of every message, a session opening,
 // and a few classic troublemakers. Run once; the files are committed.
-//   c++ -std=c++17 -I protocol/include tests/fuzz/make_seeds.cpp protocol/src/*.cpp -o /tmp/seeds && /tmp/seeds tests/fuzz/corpus
+//   c++ -std=c++17 -I protocol/include tests/fuzz/make_seeds.cpp protocol/src/*.cpp -o /tmp/seeds && /tmp/seeds
+//   tests/fuzz/corpus
 #include <cstdio>
 #include <string>
 #include <vector>

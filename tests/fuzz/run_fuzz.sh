@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # usage: tests/fuzz/run_fuzz.sh [SECONDS]
 # Builds the protocol fuzz target with the fuzz preset (clang, libFuzzer + ASan + UBSan, in
 # build/fuzz) and runs it for a bounded time (default 60 s) over a copy of the committed

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 if(CMAKE_CROSSCOMPILING)
   # The ARM half: built with the header the host half wrote (HEADKIT_GOLDEN_EXPECTED).
   if(HEADKIT_GOLDEN_EXPECTED)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # usage: check_traces.sh MAKE_TRACE FRAMEDUMP TRACES_DIR WORK_DIR
 # The codec must still produce the committed golden byte traces, and the dump tool must
 # still decode them to the committed text. Regenerate deliberately (and review the diff):

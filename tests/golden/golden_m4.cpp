@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ARM side of the golden-vector check, run under qemu-system-arm (mps2-an386): recomputes
 // every stream with the cross-compiled shared/ code and compares it with the host's.
 #include "board.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The golden-vector suite: the same integer-only code drives every fixed-point function of
 // shared/ over a deterministic stream of inputs on the host and on the Cortex-M4 under
 // QEMU. Each function's inputs and outputs become a stream of 32-bit words; the host
@@ -55,9 +56,8 @@ inline void run_suite(Stream* streams, uint32_t cases) {
   using namespace fx;
   const HeadGeometry head = HeadGeometry::report();
   const Camera camera = Camera::report();
-  const char* names[kStreams] = {"sincos",    "atan2",       "asin",         "isqrt",        "hypot",
-                                 "reciprocal", "cam_pose",   "fixate",       "project",      "angle_pixel",
-                                 "centre_pixel", "encoder"};
+  const char* names[kStreams] = {"sincos",   "atan2",  "asin",    "isqrt",       "hypot",        "reciprocal",
+                                 "cam_pose", "fixate", "project", "angle_pixel", "centre_pixel", "encoder"};
   for (int s = 0; s < kStreams; ++s) {
     streams[s] = Stream{};
     streams[s].name = names[s];
@@ -93,7 +93,8 @@ inline void run_suite(Stream* streams, uint32_t cases) {
     {
       Stream& st = streams[4];
       const Millimetres a = point_mm(-20000, 20000), b = point_mm(-20000, 20000);
-      st.put(a.raw), st.put(b.raw), st.put(hypot(a, b).raw), st.put(sqrt(Millimetres::from_raw(a.raw & 0x7FFFFFFF)).raw);
+      st.put(a.raw), st.put(b.raw), st.put(hypot(a, b).raw),
+          st.put(sqrt(Millimetres::from_raw(a.raw & 0x7FFFFFFF)).raw);
       ++st.cases;
     }
     {

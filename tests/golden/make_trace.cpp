@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Writes the golden byte traces of a scripted session, one file per direction, from the
 // codec as it is now. tests/golden/check_traces.sh compares them with the committed ones,
 // so any change to the wire format shows up as a diff to review.
@@ -17,7 +18,8 @@ struct Stream {
   template <class M>
   void add(const M& m, uint16_t seq, uint32_t time_us, uint8_t flags = 0) {
     uint8_t p[kMaxPayloadSize], w[kMaxWireSize];
-    const size_t n = encode_frame({kProtocolVersion, M::kId, seq, flags, time_us}, p, encode_payload(m, p), w, sizeof w);
+    const size_t n = encode_frame({kProtocolVersion, M::kId, seq, flags, time_us}, p, encode_payload(m, p), w,
+                                  sizeof w);
     bytes.insert(bytes.end(), w, w + n);
   }
   bool write(const char* path) const {

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # usage: run_golden_qemu.sh HEADKIT_GOLDEN_GEN SOURCE_DIR WORK_DIR [--corrupt]
 # Generates the golden header on the host, cross-builds the Cortex-M4 image with it, checks
 # the freestanding library links nothing but libgcc helpers, and runs the image under QEMU.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 add_executable(headkit_integration_tests test_session_pty.cpp test_session_faulty_link.cpp test_session_answers.cpp)
 target_link_libraries(headkit_integration_tests PRIVATE headkit::host headkit::protocol GTest::gtest_main util)
 headkit_strict(headkit_integration_tests)

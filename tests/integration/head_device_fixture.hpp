@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The device integration tests' fixture: each test gets a fresh headkit-sim or QEMU head
 // (the QEMU half skipped when its image is absent, failed when HEADKIT_REQUIRE_QEMU is set).
 #pragma once

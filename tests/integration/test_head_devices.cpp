@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The host against the real firmware core in another process: headkit-sim on a pty and
 // the Cortex-M4 image under qemu-system-arm on a pty, through the same tests. Protocol
 // and servo: handshake, a saccade settling on time, limits refused on both sides, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The link under line noise, end to end: headkit-sim behind a pty proxy that injects
 // random bursts between frames (at 200 B/s, 2 kB/s and 20 kB/s, both ways) and bit errors
 // inside frames (1e-5 per bit), and through it, again and again, what a user does: open
@@ -155,12 +156,15 @@ void one_trial(const std::string& port, double sign, Tally& t) {
       const int sample = std::min(k, 50);
       const double at = start_us + sample * 10000.0;
       std::this_thread::sleep_until(start + k * 10ms);
-      head->track({0, 10 * sign + v * (at - start_us) * 1e-6, 0}, {0, sample < 50 ? v : 0, 0}, k < 50 ? at : start_us + k * 10000.0);
+      head->track({0, 10 * sign + v * (at - start_us) * 1e-6, 0}, {0, sample < 50 ? v : 0, 0},
+                  k < 50 ? at : start_us + k * 10000.0);
     }
     std::this_thread::sleep_for(150ms);
     const HeadStatus st = head->status();
     if (std::fabs(st.axes[1].position_deg) < 0.2 && st.axes[1].state != protocol::AxisState::fault) ++t.pursuit;
-    else std::printf("  pursuit ended at %.3f deg (%s)\n", st.axes[1].position_deg, protocol::axis_state_name(static_cast<uint8_t>(st.axes[1].state)));
+    else
+      std::printf("  pursuit ended at %.3f deg (%s)\n", st.axes[1].position_deg,
+                  protocol::axis_state_name(static_cast<uint8_t>(st.axes[1].state)));
   } catch (const std::exception& e) {
     std::printf("  pursuit failed: %s\n", e.what());
   }
@@ -178,10 +182,11 @@ TEST(NoisyLink, StatusMovesAndPursuitSucceedThroughBurstsBetweenFramesAndBitErro
       one_trial(proxy.port(), i % 2 ? 1 : -1, t);
     }
     std::fflush(stdout);
-    std::printf("noise %6.0f B/s between frames, BER 1e-5 in them: status %d/%d, move --wait %d/%d, pursuit %d/%d "
-                "(%llu noise bytes)\n",
-                rate, t.status, t.trials, t.move, t.trials, t.pursuit, t.trials,
-                static_cast<unsigned long long>(proxy.noise_bytes()));
+    std::printf(
+        "noise %6.0f B/s between frames, BER 1e-5 in them: status %d/%d, move --wait %d/%d, pursuit %d/%d "
+        "(%llu noise bytes)\n",
+        rate, t.status, t.trials, t.move, t.trials, t.pursuit, t.trials,
+        static_cast<unsigned long long>(proxy.noise_bytes()));
     EXPECT_EQ(t.status, trials) << rate;
     EXPECT_EQ(t.move, trials) << rate;
     EXPECT_GE(t.pursuit, rate <= 2000 ? trials : trials - 2) << rate;

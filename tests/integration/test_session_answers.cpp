@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The host checks what answers it: an ack must name the command it acknowledges (a fake
 // head that acked every command as a ping once made `headkit stop` print "holding"), and
 // must belong to this session (another host's handshake ended it silently: every command
@@ -207,8 +208,7 @@ TEST(SessionAnswers, AHeadOfAnotherVersionIsNamedInTheTimeout) {
     Session s(std::make_unique<HostEnd>(to_host, from_host), o);
     ADD_FAILURE() << "a head of another version was taken as this one's";
   } catch (const DeviceTimeout& e) {
-    EXPECT_NE(std::string(e.what()).find("protocol version " + std::to_string(kProtocolVersion + 1)),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("protocol version " + std::to_string(kProtocolVersion + 1)), std::string::npos)
         << e.what();
   }
   running = false;

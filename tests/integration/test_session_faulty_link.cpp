@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The host Session itself (not just its parts) against the firmware endpoint through an
 // in-memory link that drops, duplicates, truncates and bit-flips what is written and
 // injects garbage: every command the session reports done ran exactly once, in order.
@@ -34,7 +35,8 @@ class Channel {
     if (chance(faults_.truncate) && !bytes.empty()) bytes.resize(rng_() % bytes.size());
     if (faults_.bit_error_rate > 0) {
       std::geometric_distribution<uint64_t> gap(faults_.bit_error_rate);
-      for (uint64_t bit = gap(rng_); bit < bytes.size() * 8; bit += 1 + gap(rng_)) bytes[bit / 8] ^= uint8_t(1u << (bit % 8));
+      for (uint64_t bit = gap(rng_); bit < bytes.size() * 8; bit += 1 + gap(rng_))
+        bytes[bit / 8] ^= uint8_t(1u << (bit % 8));
     }
     if (chance(faults_.garbage)) {
       for (int i = 0; i < 20; ++i) queue_.push_back(static_cast<uint8_t>(rng_()));
@@ -100,7 +102,8 @@ void run(Faults faults, int commands, uint64_t seed) {
       const size_t n = to_device.read(buf, sizeof buf, 1);
       const auto t = std::chrono::steady_clock::now() - start;
       for (size_t i = 0; i < n; ++i) {
-        endpoint.on_byte(buf[i], static_cast<uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(t).count()));
+        endpoint.on_byte(buf[i],
+                         static_cast<uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(t).count()));
       }
     }
   });

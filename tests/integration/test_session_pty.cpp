@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The host's device session against a firmware endpoint on the other end of a real
 // pseudo-terminal (the way headkit-sim and the QEMU image serve the protocol): handshake,
 // commands exactly once, refusals, telemetry, a mismatched schema, the device vanishing;
@@ -14,9 +15,9 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
-#include <condition_variable>
 #include <functional>
 #include <future>
 #include <memory>
@@ -106,7 +107,8 @@ class PtyDevice {
     while (running_) {
       pollfd p{master_, POLLIN, 0};
       const auto now = std::chrono::steady_clock::now();
-      const uint32_t t_us = static_cast<uint32_t>(std::chrono::duration_cast<std::chrono::microseconds>(now - start).count());
+      const uint32_t t_us = static_cast<uint32_t>(
+          std::chrono::duration_cast<std::chrono::microseconds>(now - start).count());
       if (::poll(&p, 1, 1) > 0 && (p.revents & POLLIN)) {
         const ssize_t n = ::read(master_, buf, sizeof buf);
         for (ssize_t i = 0; i < n; ++i) endpoint.on_byte(buf[i], t_us);

@@ -1,11 +1,11 @@
+// SPDX-License-Identifier: MIT
 // The main job's session on headkit-sim and on the QEMU image, held to the issue's
 // figures: every fixation lands within a pixel of both centres; while FLANGE sways at
 // 100 deg/s and 500 mm/s the held point stays within 2 px of both centres with the
-// gaze-Jacobian feed-forward (on QEMU within 2 px RMS, see below), and without it does markedly worse (so the feed-forward is
-// what holds it); each point triangulates back to within its stated uncertainty.
-// And on QEMU with three busy loops beside it on two cores (where the fixed 100 Hz stream
-// once fell 103 ms behind and the firmware refused 34 targets), the session completes:
-// hold_gaze slows its stream to what the link carries and the figure says so.
+// gaze-Jacobian feed-forward (on QEMU within 2 px RMS, see below), and without it does markedly worse (so the
+// feed-forward is what holds it); each point triangulates back to within its stated uncertainty. And on QEMU with three
+// busy loops beside it on two cores (where the fixed 100 Hz stream once fell 103 ms behind and the firmware refused 34
+// targets), the session completes: hold_gaze slows its stream to what the link carries and the figure says so.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -113,13 +113,14 @@ TEST_P(VisionSessionUnderLoad, CompletesBesideThreeBusyLoopsAtTheRateTheLinkCarr
       EXPECT_GT(h.late_refused, 0u);
       continue;
     }
-    std::printf("under load, %s feed-forward: %.2f/%.2f px worst, %.2f/%.2f px RMS (left/right), %d frames, "
-                "telemetry %.1f ms median %.1f ms worst; stream %.0f Hz asked, %.1f min, %.1f median, %.1f final, "
-                "%d cuts%s, %u targets refused late\n",
-                h.feed_forward ? "with" : "without", h.worst_left_px, h.worst_right_px, h.rms_left_px, h.rms_right_px,
-                h.frames, h.telemetry_latency_median_ms, h.telemetry_latency_worst_ms, h.stream_rate.asked_hz,
-                h.stream_rate.min_hz, h.stream_rate.median_hz, h.stream_rate.final_hz, h.stream_rate.cuts,
-                h.stream_rate.reduced ? " (reduced)" : "", h.late_refused);
+    std::printf(
+        "under load, %s feed-forward: %.2f/%.2f px worst, %.2f/%.2f px RMS (left/right), %d frames, "
+        "telemetry %.1f ms median %.1f ms worst; stream %.0f Hz asked, %.1f min, %.1f median, %.1f final, "
+        "%d cuts%s, %u targets refused late\n",
+        h.feed_forward ? "with" : "without", h.worst_left_px, h.worst_right_px, h.rms_left_px, h.rms_right_px, h.frames,
+        h.telemetry_latency_median_ms, h.telemetry_latency_worst_ms, h.stream_rate.asked_hz, h.stream_rate.min_hz,
+        h.stream_rate.median_hz, h.stream_rate.final_hz, h.stream_rate.cuts, h.stream_rate.reduced ? " (reduced)" : "",
+        h.late_refused);
     EXPECT_GT(h.frames, 200);  // 2 s of telemetry, however starved
     EXPECT_TRUE(std::isfinite(h.rms_left_px) && std::isfinite(h.rms_right_px));
     // The rate used is reported, within its bounds, and a reduced one is flagged.

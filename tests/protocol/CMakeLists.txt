@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # protocol/ alone: its tests link nothing of the project but headkit::protocol.
 add_executable(headkit_protocol_tests test_protocol_endpoint.cpp test_protocol_framing.cpp test_protocol_link.cpp
                test_protocol_messages.cpp test_protocol_units.cpp test_wire_enums.cpp)

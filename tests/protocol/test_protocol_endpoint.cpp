@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The firmware endpoint's answers: every kind of bad command gets its specific nak, a host
 // of another schema cannot enable the motors, stale setpoints are dropped.
 #include <gtest/gtest.h>
@@ -57,7 +58,9 @@ struct Fixture {
     for (size_t i = 0; i < w; ++i) fw.on_byte(wire[i], 1000);
   }
   template <class M>
-  void command(const M& m, size_t trim = 0) { send(m, seq++, 0, trim); }
+  void command(const M& m, size_t trim = 0) {
+    send(m, seq++, 0, trim);
+  }
   void handshake(uint32_t schema) {
     IdentifyRequest r;
     r.host_schema_hash = schema;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Framing: CRC-32C against its published check values, COBS round trips and edge cases,
 // error detection (every single-bit error, every burst up to 32 bits), and the decoder's
 // resynchronisation after garbage, truncation and oversize input.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A host's command sender and a firmware-side receiver in one process, joined by a
 // simulated 921600-baud link that drops, duplicates, delays (reorders), truncates and
 // bit-flips frames and injects random garbage. Every command must execute exactly once,
@@ -174,12 +175,15 @@ Result run_link(Faults faults, int commands, uint64_t seed) {
         ++queued;
       }
     }
-    sender.service(now, [&](const CommandSender<8>::Slot& s) {
-      uint8_t wire[kMaxWireSize];
-      const size_t w = encode_frame({kProtocolVersion, s.message_id, s.sequence, s.flags, 0}, s.payload, s.size, wire,
-                                    sizeof wire);
-      to_fw.send(now, std::vector<uint8_t>(wire, wire + w));
-    }, on_done);
+    sender.service(
+        now,
+        [&](const CommandSender<8>::Slot& s) {
+          uint8_t wire[kMaxWireSize];
+          const size_t w = encode_frame({kProtocolVersion, s.message_id, s.sequence, s.flags, 0}, s.payload, s.size,
+                                        wire, sizeof wire);
+          to_fw.send(now, std::vector<uint8_t>(wire, wire + w));
+        },
+        on_done);
     if (now % 1000 == 0) {  // a setpoint stream at 1 kHz alongside
       AxisTargets t;
       t.angle[0] = static_cast<int32_t>(now);
@@ -259,8 +263,8 @@ TEST(ProtocolLink, ExactlyOnceAtEveryBitErrorRateWithThroughput) {
     f.max_jitter_us = 500;
     const int commands = ber >= 1e-2 ? 100 : 1000;
     const Result r = run_link(f, commands, static_cast<uint64_t>(1 / ber));
-    std::printf("BER %.0e: %.2f commands/s, %u retransmissions, %u frames rejected, %llu ms\n", ber,
-                r.commands_per_s, r.retransmissions, r.rejected_frames, static_cast<unsigned long long>(r.sim_ms));
+    std::printf("BER %.0e: %.2f commands/s, %u retransmissions, %u frames rejected, %llu ms\n", ber, r.commands_per_s,
+                r.retransmissions, r.rejected_frames, static_cast<unsigned long long>(r.sim_ms));
     if (ber >= 1e-3) {
       EXPECT_GT(r.rejected_frames, 0u);
     }

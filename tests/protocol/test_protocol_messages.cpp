@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The schema: every message round-trips through its generated codec with random field
 // values; wrong lengths and out-of-range values are refused with a specific error; the
 // schema hash notices a changed field.
@@ -15,7 +16,9 @@ namespace {
 struct Randomize {
   std::mt19937_64& rng;
   template <class T>
-  void field(const char*, T& v) { v = static_cast<T>(rng()); }
+  void field(const char*, T& v) {
+    v = static_cast<T>(rng());
+  }
   template <class T, size_t N>
   void field(const char*, T (&v)[N]) {
     for (auto& e : v) e = static_cast<T>(rng());
@@ -26,7 +29,6 @@ struct Randomize {
     t.chars[N] = 0;
   }
 };
-
 
 // Encodes into bytes so two messages compare by their wire form.
 template <class M>
@@ -140,7 +142,8 @@ struct AckWithWideId {
   static constexpr Traffic kTraffic = Ack::kTraffic;
   uint16_t sequence = 0;
   uint16_t message_id = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("sequence", s.sequence);
     v.field("message_id", s.message_id);
   }
@@ -151,7 +154,8 @@ struct AckRenamed {
   static constexpr Traffic kTraffic = Ack::kTraffic;
   uint16_t sequence = 0;
   uint8_t id = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("sequence", s.sequence);
     v.field("id", s.id);
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The wire's units: degrees round-trip through binary-angle steps to half a step, speeds
 // and accelerations scale by the right power of 1000, and values past the range saturate
 // instead of wrapping.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The wire's enums and the facts both ends share: each enum's name table is folded into
 // the schema hash (so renumbering a fault is another schema), floats travel bit-exact, the
 // 24-bit clock stamps unwrap to the nearest time, the all-axes mask is the axis count's.
@@ -68,8 +69,8 @@ TEST(WireFloats, AnAxisModelReportRoundTripsBitExactAndRefusesWhatCannotBeAModel
   for (int i = 0; i < 2000; ++i) {
     AxisModelReport m;
     m.axis = static_cast<uint8_t>(i % kAxes);
-    float* all[] = {&m.inertia_kgm2, &m.torque_per_amp_Nm, &m.volts_per_rad_s, &m.resistance_ohm, &m.supply_V,
-                    &m.current_limit_A, &m.max_velocity_rad_s, &m.max_acceleration_rad_s2};
+    float* all[] = {&m.inertia_kgm2, &m.torque_per_amp_Nm, &m.volts_per_rad_s,    &m.resistance_ohm,
+                    &m.supply_V,     &m.current_limit_A,   &m.max_velocity_rad_s, &m.max_acceleration_rad_s2};
     for (float* f : all) *f = static_cast<float>(std::pow(10.0, test::uniform(rng, -30, 30)));
     m.coulomb_friction_Nm = static_cast<float>(test::uniform(rng, -1, 1));
     m.soft_min_rad = -static_cast<float>(test::uniform(rng, 1e-6, 3));

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Python bindings under pytest: the build tree's package, the radians table against the
 # CLI, an install of this build into a scratch prefix (test_installed.py, test_readme.py),
 # and every code block of README.md. No HEADKIT_SIM: the package finds headkit-sim itself.

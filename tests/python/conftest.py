@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """What the suites share: the build tree (ctest passes it in HEADKIT_BUILD_DIR) and an
 install of it into a scratch prefix, made once a session, for the tests of the installed
 package (test_installed.py) and of the README's blocks (test_readme.py)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The device session from Python against headkit-sim, in radians like the rest of the API:
 status, a saccade, what fixate_lab returns sent as it is, refusal beyond a limit, pursuit
 with a recording as NumPy arrays."""

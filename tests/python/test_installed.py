@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """headkit-sim is found without HEADKIT_SIM: by the build tree's package (the binary built
 beside it) and by an installed package (PREFIX/bin, found relative to the package, so the
 prefix can be anywhere); HEADKIT_SIM still overrides both."""

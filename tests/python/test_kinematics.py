@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The bindings' kinematics and vision against the library's own ground truth: the report's
 fixed points, round trips over many random inputs, and errors that name what was wrong."""
 import numpy as np

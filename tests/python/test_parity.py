@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Python's parity with the C++ library: frames that know their names (Pose), the head's
 chain (HeadGeometry, CamAxis, CamPos and its inverse), set_tool, centre_pixel, the image
 Jacobian, Camera and HeadConfig; each against the C++ tests' known values and round trips."""

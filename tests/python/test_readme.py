@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Every code block of README.md, as written.
 
 Blocks are fenced with a language: `python` blocks run under this interpreter with the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """One convention for every angle in the Python API: radians (README.md, "Python").
 
 Table-driven: each row calls one angle-taking or angle-returning binding with radians and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The firmware core on the plant model, in process: servo targets, supervisor faults.
 add_executable(headkit_servo_tests test_servo.cpp test_supervisor.cpp test_stops.cpp test_safety_property.cpp test_gain_bounds.cpp
                                   test_axis_model_report.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A host for the simulated head inside the test process: frames commands and setpoints as
 // the real host does, steps simulated time, and decodes what the firmware sends (acks,
 // naks, telemetry, fault reports). No threads, no pty: exact and fast.
@@ -133,7 +134,8 @@ class SimDriver {
       }
       if (id == AxisModelReport::kId) {
         AxisModelReport m;
-        if (decode_payload(decoder_.payload(), decoder_.payload_size(), m) == DecodeError::none) axis_models.push_back(m);
+        if (decode_payload(decoder_.payload(), decoder_.payload_size(), m) == DecodeError::none)
+          axis_models.push_back(m);
       }
       if (id == Telemetry::kId) {
         Telemetry t;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head reports the drive model, gains and limits it runs on (axis_model_report), so a
 // tool computes its figures from the motor actually fitted: the report is the running
 // configuration, follows set_gains and set_limits, and a simulated head built for another

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The gain bounds of headkit/firmware/gain_bounds.hpp, as properties: any gains the head accepts
 // keep every axis stable on the plant (random gains across the whole accepted region,
 // its corners included: a step each way comes to rest with no fault, within 1.5 deg of its
@@ -78,9 +79,9 @@ TEST(GainBounds, EveryAcceptedGainKeepsEveryAxisStable) {
       d.each_tick = nullptr;
       worst_band_deg = std::max(worst_band_deg, hi - lo);
       EXPECT_LT(hi - lo, 0.05) << "trial " << trial;
-      EXPECT_EQ(d.head.core().faults(), 0) << "trial " << trial << " target " << target << " gains kp "
-                                             << g.position_kp_per_s << " kv " << g.velocity_kp_Nms << " ki "
-                                             << g.velocity_ki_Nm_per_rad << " ff " << g.acceleration_ff;
+      EXPECT_EQ(d.head.core().faults(), 0)
+          << "trial " << trial << " target " << target << " gains kp " << g.position_kp_per_s << " kv "
+          << g.velocity_kp_Nms << " ki " << g.velocity_ki_Nm_per_rad << " ff " << g.acceleration_ff;
       const double error_deg = std::fabs(deg_of_rad(d.head.plant(axis).load_angle_rad()) - target);
       worst_error_deg = std::max(worst_error_deg, error_deg);
       EXPECT_LT(error_deg, 1.5) << "trial " << trial;  // the softest corner, no integrator: 1.2 deg
@@ -108,8 +109,12 @@ TEST(GainBounds, EveryGainOutsideTheBoundsIsRefusedNamingNothingElse) {
     const double out = 1.01 + unit(rng) * 1000;
     const float w_v = g.velocity_kp_Nms / c.model.inertia_kgm2;
     switch (trial % 6) {
-      case 0: g.velocity_kp_Nms = static_cast<float>(b.max_velocity_bandwidth_rad_s * c.model.inertia_kgm2 * out); break;
-      case 1: g.velocity_kp_Nms = static_cast<float>(b.min_velocity_bandwidth_rad_s * c.model.inertia_kgm2 / out); break;
+      case 0:
+        g.velocity_kp_Nms = static_cast<float>(b.max_velocity_bandwidth_rad_s * c.model.inertia_kgm2 * out);
+        break;
+      case 1:
+        g.velocity_kp_Nms = static_cast<float>(b.min_velocity_bandwidth_rad_s * c.model.inertia_kgm2 / out);
+        break;
       case 2: g.position_kp_per_s = static_cast<float>(w_v / 2 * out); break;
       case 3: g.velocity_ki_Nm_per_rad = static_cast<float>(g.velocity_kp_Nms * w_v / 4 * out); break;
       case 4: g.acceleration_ff = static_cast<float>(2 * out); break;

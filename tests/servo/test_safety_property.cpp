@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The first promise of this project as a property: whatever the host sends, whenever it
 // sends it, and whatever fails, no axis passes a soft limit by more than kMargin_deg, and
 // every stop reaches rest. Each scenario is a random second or two of a host driving the
@@ -40,7 +41,7 @@ uint64_t env_or(const char* name, uint64_t fallback) {
 }
 
 struct Outcome {
-  double worst_excursion_deg = 0;  // over axes with a healthy drive, the whole scenario
+  double worst_excursion_deg = 0;     // over axes with a healthy drive, the whole scenario
   double worst_faulty_drive_deg = 0;  // over axes with a frozen encoder or a weak bridge
   int worst_axis = -1;
   double worst_at_s = 0;
@@ -91,10 +92,10 @@ class Scenario {
     for (int a = 0; a < 3; ++a) {
       const auto& c = d_.head.core();
       log("  axis %d state %d bridge %d at %.3f deg (%.1f deg/s) ref %.3f (%.1f deg/s) limits [%.2f, %.2f]", a,
-          static_cast<int>(c.state(a)), static_cast<int>(d_.head.bridge(a)), deg_of_rad(d_.head.plant(a).load_angle_rad()),
-          deg_of_rad(d_.head.plant(a).load_velocity_rad_s()), deg_of_rad(c.reference(a).position_rad),
-          deg_of_rad(c.reference(a).velocity_rad_s), deg_of_rad(c.axis_config(a).soft.min_rad),
-          deg_of_rad(c.axis_config(a).soft.max_rad));
+          static_cast<int>(c.state(a)), static_cast<int>(d_.head.bridge(a)),
+          deg_of_rad(d_.head.plant(a).load_angle_rad()), deg_of_rad(d_.head.plant(a).load_velocity_rad_s()),
+          deg_of_rad(c.reference(a).position_rad), deg_of_rad(c.reference(a).velocity_rad_s),
+          deg_of_rad(c.axis_config(a).soft.min_rad), deg_of_rad(c.axis_config(a).soft.max_rad));
     }
   }
   bool chance(double p) { return std::uniform_real_distribution<double>(0, 1)(rng_) < p; }
@@ -162,7 +163,8 @@ class Scenario {
       m.max_velocity = chance(0.3) ? any_int32() : protocol::steps_per_ms_of_dps(uniform(1, 1200));
       m.max_acceleration = chance(0.3) ? any_int32() : protocol::steps_per_ms2_of_dps2(uniform(10, 60000));
       m.max_jerk = chance(0.2) ? any_int32() : 0;
-      log("set_trajectory axis %d v %d a %d: %s", axis, m.max_velocity, m.max_acceleration, d_.command(m) ? "ack" : "nak");
+      log("set_trajectory axis %d v %d a %d: %s", axis, m.max_velocity, m.max_acceleration,
+          d_.command(m) ? "ack" : "nak");
     }
     if (chance(0.002)) {
       Enable e;
@@ -298,9 +300,10 @@ class Scenario {
 TEST(SafetyProperty, NoAxisPassesASoftLimitAndEveryStopReachesRestOverRandomScenarios) {
   const uint64_t count = env_or("HEADKIT_SAFETY_SCENARIOS", 3000);
   const uint64_t first_seed = env_or("HEADKIT_SAFETY_SEED", 1);
-  std::printf("safety: %llu scenarios from seed %llu (replay one: HEADKIT_SAFETY_SEED=<seed> "
-              "HEADKIT_SAFETY_SCENARIOS=1)\n",
-              static_cast<unsigned long long>(count), static_cast<unsigned long long>(first_seed));
+  std::printf(
+      "safety: %llu scenarios from seed %llu (replay one: HEADKIT_SAFETY_SEED=<seed> "
+      "HEADKIT_SAFETY_SCENARIOS=1)\n",
+      static_cast<unsigned long long>(count), static_cast<unsigned long long>(first_seed));
   double worst = 0, worst_stop_ms = 0, worst_faulty = 0;
   uint64_t worst_seed = first_seed, failures = 0, undetected = 0;
   for (uint64_t seed = first_seed; seed < first_seed + count; ++seed) {
@@ -311,17 +314,18 @@ TEST(SafetyProperty, NoAxisPassesASoftLimitAndEveryStopReachesRestOverRandomScen
     undetected += o.undetected_frozen_encoder ? 1 : 0;
     const bool ok = o.worst_excursion_deg <= kMargin_deg && o.reached_rest;
     if (!ok && ++failures <= 10) {
-      ADD_FAILURE() << "seed " << seed << ": " << o.worst_excursion_deg << " deg past a limit on axis "
-                    << o.worst_axis << " at " << o.worst_at_s << " s; after the final " << o.final_stop
+      ADD_FAILURE() << "seed " << seed << ": " << o.worst_excursion_deg << " deg past a limit on axis " << o.worst_axis
+                    << " at " << o.worst_at_s << " s; after the final " << o.final_stop
                     << (o.reached_rest ? " at rest" : " NOT at rest");
     }
   }
-  std::printf("safety: worst excursion past a soft limit %.4f deg (seed %llu), limit %.1f deg; "
-              "slowest final stop to rest %.0f ms; an axis with a faulty drive (frozen encoder, weak bridge) "
-              "%.2f deg at worst; %llu frozen encoders not detectable (the axis creeping under a holding "
-              "torque below 3x friction); %llu failed\n",
-              worst, static_cast<unsigned long long>(worst_seed), kMargin_deg, worst_stop_ms, worst_faulty,
-              static_cast<unsigned long long>(undetected), static_cast<unsigned long long>(failures));
+  std::printf(
+      "safety: worst excursion past a soft limit %.4f deg (seed %llu), limit %.1f deg; "
+      "slowest final stop to rest %.0f ms; an axis with a faulty drive (frozen encoder, weak bridge) "
+      "%.2f deg at worst; %llu frozen encoders not detectable (the axis creeping under a holding "
+      "torque below 3x friction); %llu failed\n",
+      worst, static_cast<unsigned long long>(worst_seed), kMargin_deg, worst_stop_ms, worst_faulty,
+      static_cast<unsigned long long>(undetected), static_cast<unsigned long long>(failures));
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The servo loops on the plant model, measured on the camera (load) side, where the eye
 // looks: the saccade, overshoot and pursuit targets, the time-optimal comparison,
 // and random moves that never leave the soft limits.
@@ -6,13 +7,12 @@
 #include <cmath>
 #include <random>
 
-#include "headkit/shared/time_optimal.hpp"
 #include "headkit/plant/gearmotor_plant.hpp"
+#include "headkit/shared/time_optimal.hpp"
 #include "sim_driver.hpp"
 
 namespace headkit::servo_test {
 namespace {
-
 
 struct SaccadeResult {
   double settle_ms, overshoot_deg, bound_ms;
@@ -41,7 +41,8 @@ SaccadeResult measure_saccade(int axis, double from_deg, double amplitude_deg) {
   d.drain();
   EXPECT_TRUE(d.faults.empty());
   const auto gearmotor = axis == 0 ? drive::altitude_drive() : drive::azimuth_drive();
-  const double bound_ms = 1e3 * drive::time_optimal_bound_s(drive::model_of(gearmotor), static_cast<float>(std::fabs(amplitude_deg) * kPi / 180));
+  const double bound_ms = 1e3 * drive::time_optimal_bound_s(drive::model_of(gearmotor),
+                                                            static_cast<float>(std::fabs(amplitude_deg) * kPi / 180));
   return {last_outside_ms, overshoot, bound_ms};
 }
 
@@ -50,7 +51,8 @@ TEST(Servo, SaccadesMeetTheMainSequenceTargetsOnEveryAxis) {
     for (double amplitude : {10.0, -10.0, 20.0, -20.0}) {
       const SaccadeResult r = measure_saccade(axis, 0.0, amplitude);
       SCOPED_TRACE(testing::Message() << "axis " << axis << " amplitude " << amplitude);
-      std::printf("saccade axis %d %+.0f deg: settle %.1f ms (bound %.1f, x%.2f), overshoot %.4f deg\n", axis, amplitude, r.settle_ms, r.bound_ms, r.settle_ms / r.bound_ms, r.overshoot_deg);
+      std::printf("saccade axis %d %+.0f deg: settle %.1f ms (bound %.1f, x%.2f), overshoot %.4f deg\n", axis,
+                  amplitude, r.settle_ms, r.bound_ms, r.settle_ms / r.bound_ms, r.overshoot_deg);
       EXPECT_LE(r.settle_ms, std::fabs(amplitude) == 10 ? 50.0 : 70.0);
       EXPECT_LE(r.settle_ms, 1.25 * r.bound_ms);
       EXPECT_LE(r.overshoot_deg, 0.1);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Issue 11's findings as fixed cases: every stop stops (a controlled deceleration, then
 // hold, release or brake), pursuit brakes ahead of a soft limit, limits and gains are
 // taken only when they are safe. Each case watches the plant's true joint angle (what

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The supervisor's faults, each with the expectation: link lost mid-saccade ->
 // controlled stop within the watchdog time; a target beyond a limit -> refused, never
 // driven; an encoder stuck -> fault, motors off, reported; garbage during motion -> the
@@ -19,7 +20,6 @@ bool has_fault(SimDriver& d, FaultCode code) {
   }
   return false;
 }
-
 
 TEST(Supervisor, LinkLostMidSaccadeStopsUnderControlWithinTheWatchdogTime) {
   SimDriver d;
@@ -53,7 +53,7 @@ TEST(Supervisor, LinkLostMidSaccadeStopsUnderControlWithinTheWatchdogTime) {
   const double stopped_at = deg_of_rad(d.head.plant(1).load_angle_rad());
   EXPECT_GT(stopped_at, 12.0);  // ~60 deg/s for 0.25 s, then the stop
   EXPECT_LT(stopped_at, 18.0);
-  d.run_ms(500);                // and stays there, enabled, holding
+  d.run_ms(500);  // and stays there, enabled, holding
   EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), stopped_at, 0.02);
 }
 
@@ -302,18 +302,18 @@ TEST(Supervisor, APixelTargetIsCentredThroughTheSharedFixedPointCode) {
   f.pixel_x = static_cast<int32_t>(300.0 * 65536);  // 45 px right of the centre (255)
   f.pixel_y = static_cast<int32_t>(200.0 * 65536);  // 55 px up
   fx::Angle alt, az;
-  fx::centre_pixel(fx::Camera::report(), fx::Angle{static_cast<uint32_t>(steps_of_deg(deg_of_rad(d.head.core().position_rad(0))))},
+  fx::centre_pixel(fx::Camera::report(),
+                   fx::Angle{static_cast<uint32_t>(steps_of_deg(deg_of_rad(d.head.core().position_rad(0))))},
                    fx::Angle{static_cast<uint32_t>(steps_of_deg(deg_of_rad(d.head.core().position_rad(2))))},
                    {fx::Pixels::from_raw(f.pixel_x), fx::Pixels::from_raw(f.pixel_y)}, alt, az);
   d.setpoint(f);
   d.run_ms(100);
   EXPECT_NEAR(deg_of_rad(d.head.plant(0).load_angle_rad()), alt.to_degrees(), 0.02);
   EXPECT_NEAR(deg_of_rad(d.head.plant(2).load_angle_rad()), az.to_degrees(), 0.02);
-  EXPECT_GT(az.to_degrees(), 2.0);   // right of centre: the eye turns right
-  EXPECT_GT(alt.to_degrees(), 2.0);  // above it: the head tilts up
+  EXPECT_GT(az.to_degrees(), 2.0);                                       // right of centre: the eye turns right
+  EXPECT_GT(alt.to_degrees(), 2.0);                                      // above it: the head tilts up
   EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), 0.0, 0.02);  // the other eye stays
 }
-
 
 TEST(Supervisor, TelemetryWaitsWhileTheSerialPortIsBackedUpAndKeepsItsEvents) {
   SimDriver d;

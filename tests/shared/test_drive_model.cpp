@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The drive model the firmware runs on and the host computes figures from: the joint-side
 // model of a gearmotor, the tuning rule, the saccade limits, the time-optimal bounds, and
 // the libm-free square root they use.
@@ -30,7 +31,8 @@ TEST(FloatMath, SquareRootIsWithinTwoUlpOverTheFloatRange) {
     worst = std::max(worst, ulps_apart(fx::sqrt_f(v), std::sqrt(v)));
   }
   EXPECT_LE(worst, 2);
-  for (float v : {1.0f, 4.0f, 2.0f, 1e-30f, 3.3e38f, 1.17549435e-38f}) EXPECT_LE(ulps_apart(fx::sqrt_f(v), std::sqrt(v)), 2) << v;
+  for (float v : {1.0f, 4.0f, 2.0f, 1e-30f, 3.3e38f, 1.17549435e-38f})
+    EXPECT_LE(ulps_apart(fx::sqrt_f(v), std::sqrt(v)), 2) << v;
 }
 
 TEST(FloatMath, SquareRootOfNothingNegativeOrNanIsZeroAndOfInfinityInfinity) {
@@ -81,15 +83,16 @@ double reference_bound_s(const AxisModel& m, double distance, int steps) {
   for (int i = 0; i < steps; ++i) {
     const double current = std::clamp((m.supply_V - m.volts_per_rad_s * v) / m.resistance_ohm, 0.0,
                                       static_cast<double>(m.current_limit_A));
-    const double a = (m.torque_per_amp_Nm * current - m.coulomb_friction_Nm - m.viscous_friction_Nms * v) / m.inertia_kgm2;
+    const double a = (m.torque_per_amp_Nm * current - m.coulomb_friction_Nm - m.viscous_friction_Nms * v) /
+                     m.inertia_kgm2;
     v = std::sqrt(std::max(0.0, v * v + 2 * a * dx));
     forward[i + 1] = v;
   }
   double backward = 0, t = 0;
   for (int i = steps; i > 0; --i) {
-    const double a =
-        (m.torque_per_amp_Nm * m.current_limit_A + m.coulomb_friction_Nm + m.viscous_friction_Nms * backward) /
-        m.inertia_kgm2;
+    const double a = (m.torque_per_amp_Nm * m.current_limit_A + m.coulomb_friction_Nm +
+                      m.viscous_friction_Nms * backward) /
+                     m.inertia_kgm2;
     const double next = std::sqrt(backward * backward + 2 * a * dx);
     t += 2 * dx / std::max(1e-9, std::min(forward[i], backward) + std::min(forward[i - 1], next));
     backward = next;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The fixed-point types, tables and conversions of shared/: saturation driven to its
 // limits, the tables' rounding, binary angles, encoders, and the head code's error paths.
 #include <gtest/gtest.h>
@@ -98,7 +99,8 @@ TEST(Encoder, CountsToAngleToCountsIsExactOverAWholeJointTurn) {
       const std::int32_t counts = static_cast<std::int32_t>(c + e.zero_offset_counts);
       const Angle a = angle_of_counts(e, counts);
       ASSERT_EQ(counts_of_angle(e, a), counts) << c;
-      const double exact = 2 * kPi * static_cast<double>(c * e.direction) * e.gear_den / static_cast<double>(e.counts_per_turn_num());
+      const double exact = 2 * kPi * static_cast<double>(c * e.direction) * e.gear_den /
+                           static_cast<double>(e.counts_per_turn_num());
       worst_rad = std::max(worst_rad, std::abs(std::remainder(a.to_radians() - exact, 2 * kPi)));
     }
     EXPECT_LE(worst_rad, 0.5 * 2 * kPi / 4294967296.0 + 1e-15);

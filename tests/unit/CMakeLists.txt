@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 add_executable(headkit_host_tests
   test_aiming.cpp
   test_camera.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "test_support.hpp"
 
 namespace headkit {
@@ -25,7 +26,8 @@ TEST(Camera, ProjectionMatchesTheCMatrixAndPhysPixel) {
   auto rng = test::make_rng(30);
   const Intrinsics c;
   for (int i = 0; i < 2000; ++i) {
-    const Eigen::Vector3d p(test::uniform(rng, -1000, 1000), test::uniform(rng, -1000, 1000), test::uniform(rng, 1, 5000));
+    const Eigen::Vector3d p(test::uniform(rng, -1000, 1000), test::uniform(rng, -1000, 1000),
+                            test::uniform(rng, 1, 5000));
     const Eigen::Vector4d h = c.c_matrix() * p.homogeneous();
     const Eigen::Vector3d n = normalize_homogeneous(h);
     const Pixel px = c.project(p);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The device client's errors (headkit/device/errors.hpp): one base for everything the
 // head or its link did, apart from the caller's own bad arguments; each carries what a
 // program needs to act on it, not only a message.
@@ -15,7 +16,7 @@ using protocol::AxisState;
 using protocol::FaultCode;
 
 template <class E>
-constexpr bool is_device_error = std::is_base_of_v<DeviceError, E> && std::is_base_of_v<Error, E>;
+constexpr bool is_device_error = std::is_base_of_v<DeviceError, E>&& std::is_base_of_v<Error, E>;
 
 static_assert(is_device_error<PortUnavailable> && is_device_error<DeviceLost> && is_device_error<SessionTakenOver> &&
               is_device_error<CommandRefused> && is_device_error<DeviceTimeout> && is_device_error<LinkBehind> &&

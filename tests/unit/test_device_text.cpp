@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // device_text: what the head sends as text comes out as valid UTF-8 whatever its bytes,
 // keeping every well-formed character and escaping every other byte as \xNN.
 #include <gtest/gtest.h>
@@ -33,12 +34,12 @@ bool valid_utf8(const std::string& s) {
 TEST(DeviceText, KeepsWellFormedTextAndEscapesEveryOtherByte) {
   EXPECT_EQ(device_text("headkit-fw", 24), "headkit-fw");
   EXPECT_EQ(device_text("caf\xc3\xa9 \xe2\x82\xac", 24), "caf\xc3\xa9 \xe2\x82\xac");
-  EXPECT_EQ(device_text("ab\xe2\x82", 16), "ab\\xE2\\x82");   // a character cut at the field's end
+  EXPECT_EQ(device_text("ab\xe2\x82", 16), "ab\\xE2\\x82");  // a character cut at the field's end
   EXPECT_EQ(device_text("\xff\xfe", 16), "\\xFF\\xFE");
-  EXPECT_EQ(device_text("\xc0\xaf", 16), "\\xC0\\xAF");         // overlong
+  EXPECT_EQ(device_text("\xc0\xaf", 16), "\\xC0\\xAF");           // overlong
   EXPECT_EQ(device_text("\xed\xa0\x80", 16), "\\xED\\xA0\\x80");  // a surrogate
-  EXPECT_EQ(device_text("a\tb", 16), "a\\x09b");                // control characters too
-  EXPECT_EQ(device_text("abcdefgh", 4), "abcd");                // no NUL within the field
+  EXPECT_EQ(device_text("a\tb", 16), "a\\x09b");                  // control characters too
+  EXPECT_EQ(device_text("abcdefgh", 4), "abcd");                  // no NUL within the field
 }
 
 TEST(DeviceText, AnyBytesComeOutValid) {

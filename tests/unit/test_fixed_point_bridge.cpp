@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The host's door to the firmware's fixed-point code.
 #include "test_support.hpp"
 

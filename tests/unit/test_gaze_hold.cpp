@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The gaze-hold helpers without a head: the sway's twist is the derivative of its pose and
 // it starts and ends at rest with the stated peaks; integrating the gaze-holding rates
 // along the sway keeps the point on both centres; gaze_error measures 0 px for a head that

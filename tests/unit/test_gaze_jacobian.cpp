@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "test_support.hpp"
 
 namespace headkit {
@@ -13,8 +14,10 @@ Pose<Lab, Flange> advance(const Pose<Lab, Flange>& flange, const FlangeTwist& tw
 
 FlangeTwist random_twist(std::mt19937_64& rng) {
   FlangeTwist t;
-  t.linear_mm_s = Eigen::Vector3d(test::uniform(rng, -500, 500), test::uniform(rng, -500, 500), test::uniform(rng, -500, 500));
-  t.angular_rad_s = Eigen::Vector3d(test::uniform(rng, -1.7, 1.7), test::uniform(rng, -1.7, 1.7), test::uniform(rng, -1.7, 1.7));
+  t.linear_mm_s = Eigen::Vector3d(test::uniform(rng, -500, 500), test::uniform(rng, -500, 500),
+                                  test::uniform(rng, -500, 500));
+  t.angular_rad_s = Eigen::Vector3d(test::uniform(rng, -1.7, 1.7), test::uniform(rng, -1.7, 1.7),
+                                    test::uniform(rng, -1.7, 1.7));
   return t;
 }
 
@@ -30,7 +33,8 @@ TEST(GazeJacobian, FixationJacobianMatchesFiniteDifferences) {
       e(k) = 1e-3;
       const HeadAngles plus = fixate(h, p + e), minus = fixate(h, p + (-e));
       fd.col(k) = Eigen::Vector3d(plus.alt_rad - minus.alt_rad, plus.az_left_rad - minus.az_left_rad,
-                                  plus.az_right_rad - minus.az_right_rad) / 2e-3;
+                                  plus.az_right_rad - minus.az_right_rad) /
+                  2e-3;
     }
     ASSERT_LT(test::max_abs_diff(j, fd), 1e-9 + 1e-6 * fd.cwiseAbs().maxCoeff()) << i;
   }
@@ -47,7 +51,8 @@ TEST(GazeJacobian, RatesMatchFiniteDifferencesOfFixationAlongTheMotion) {
     const double dt = 1e-6;
     const HeadAngles plus = fixate(h, advance(flange, twist, dt).inverse() * target);
     const HeadAngles minus = fixate(h, advance(flange, twist, -dt).inverse() * target);
-    const Eigen::Vector3d fd((plus.alt_rad - minus.alt_rad) / (2 * dt), (plus.az_left_rad - minus.az_left_rad) / (2 * dt),
+    const Eigen::Vector3d fd((plus.alt_rad - minus.alt_rad) / (2 * dt),
+                             (plus.az_left_rad - minus.az_left_rad) / (2 * dt),
                              (plus.az_right_rad - minus.az_right_rad) / (2 * dt));
     const Eigen::Vector3d analytic(rates.alt_rad_s, rates.az_left_rad_s, rates.az_right_rad_s);
     ASSERT_LT((analytic - fd).norm(), 1e-6 * (1 + fd.norm())) << i;
@@ -70,7 +75,9 @@ TEST(GazeJacobian, ImageJacobianMatchesFiniteDifferences) {
     };
     const FlangeTwist twist = random_twist(rng);
     const double dt = 1e-6;
-    const Eigen::Vector2d fd = (pixel(advance(flange, twist, dt), angles) - pixel(advance(flange, twist, -dt), angles)) / (2 * dt);
+    const Eigen::Vector2d fd = (pixel(advance(flange, twist, dt), angles) -
+                                pixel(advance(flange, twist, -dt), angles)) /
+                               (2 * dt);
     ASSERT_LT((j.flange_twist * twist.stacked() - fd).norm(), 1e-5 * (1 + fd.norm())) << i;
     for (int k = 0; k < 2; ++k) {
       EyeAngles p = angles, m = angles;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "test_support.hpp"
 
 namespace headkit {
@@ -25,11 +26,14 @@ TEST(Rigid, AgreesWithEigenAngleAxisAtRandomAngles) {
   for (int i = 0; i < 1000; ++i) {
     const double a = test::uniform(rng, -10, 10);
     EXPECT_LT(test::max_abs_diff(RigidTransform::rot_x(a).rotation(),
-                                 Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix()), 1e-15);
+                                 Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix()),
+              1e-15);
     EXPECT_LT(test::max_abs_diff(RigidTransform::rot_y(a).rotation(),
-                                 Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix()), 1e-15);
+                                 Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix()),
+              1e-15);
     EXPECT_LT(test::max_abs_diff(RigidTransform::rot_z(a).rotation(),
-                                 Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix()), 1e-15);
+                                 Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix()),
+              1e-15);
   }
 }
 
@@ -37,7 +41,8 @@ TEST(Rigid, ComposeInvertAndApplyMatchFourByFourMatrices) {
   auto rng = test::make_rng(2);
   for (int i = 0; i < 1000; ++i) {
     const RigidTransform a = test::random_transform(rng), b = test::random_transform(rng);
-    const Eigen::Vector3d p(test::uniform(rng, -1e3, 1e3), test::uniform(rng, -1e3, 1e3), test::uniform(rng, -1e3, 1e3));
+    const Eigen::Vector3d p(test::uniform(rng, -1e3, 1e3), test::uniform(rng, -1e3, 1e3),
+                            test::uniform(rng, -1e3, 1e3));
     EXPECT_LT(test::max_abs_diff((a * b).matrix(), a.matrix() * b.matrix()), 1e-9);
     EXPECT_LT(test::max_abs_diff(a.inverse().matrix(), a.matrix().inverse()), 1e-9);
     EXPECT_LT((a.apply(p) - (a.matrix() * p.homogeneous()).head<3>()).norm(), 1e-9);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "test_support.hpp"
 
 namespace headkit {
@@ -18,7 +19,8 @@ Scene random_scene(std::mt19937_64& rng, const HeadGeometry& h, const Intrinsics
   s.angles = fixate(h, gaze);
   // The target within ~10 degrees of where the eyes look.
   s.target = gaze + Eigen::Vector3d(test::uniform(rng, -0.15, 0.15), test::uniform(rng, -0.15, 0.15),
-                                    test::uniform(rng, -0.2, 0.2)) * gaze.vector().norm();
+                                    test::uniform(rng, -0.2, 0.2)) *
+                        gaze.vector().norm();
   s.left = project(c, cam_pos<Eye::left>(h, s.angles), s.target);
   s.right = project(c, cam_pos<Eye::right>(h, s.angles), s.target);
   return s;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // StreamRateGovernor: fed sequences of telemetry lateness and late-target refusals, it
 // cuts the stream rate multiplicatively while the link falls behind, creeps back while it
 // keeps up, and stays between the floor and the asked rate.
@@ -76,11 +77,11 @@ TEST(StreamRateGovernor, ARefusedTargetCutsEvenWithNoTelemetry) {
 // late, cut the rate. A command round trip over its least is that direction's lateness.
 TEST(StreamRateGovernor, ARoundTripLongerThanTheLinksLeastCutsWhileTelemetryIsOnTime) {
   StreamRateGovernor g(hundred_hz());
-  EXPECT_EQ(g.update(0.0, 2.0, 0, 0.5), 100);   // both directions on time
-  EXPECT_EQ(g.update(0.01, 2.0, 0, 30.0), 50);  // commands 30 ms slower than their least
-  EXPECT_EQ(g.update(0.02, 2.0, 0, 10.0), 50);  // between on time and late: held
-  EXPECT_EQ(g.update(0.03, 2.0, 0, 1.0), 50 + 0.5 * 100 * 0.01);  // both on time: creeps
-  EXPECT_EQ(g.update(0.04, NAN, 0, 40.0), 50 + 0.5 * 100 * 0.01);  // within settle_s of the cut
+  EXPECT_EQ(g.update(0.0, 2.0, 0, 0.5), 100);                              // both directions on time
+  EXPECT_EQ(g.update(0.01, 2.0, 0, 30.0), 50);                             // commands 30 ms slower than their least
+  EXPECT_EQ(g.update(0.02, 2.0, 0, 10.0), 50);                             // between on time and late: held
+  EXPECT_EQ(g.update(0.03, 2.0, 0, 1.0), 50 + 0.5 * 100 * 0.01);           // both on time: creeps
+  EXPECT_EQ(g.update(0.04, NAN, 0, 40.0), 50 + 0.5 * 100 * 0.01);          // within settle_s of the cut
   EXPECT_EQ(g.update(0.20, NAN, 0, 40.0), (50 + 0.5 * 100 * 0.01) * 0.5);  // no telemetry, late commands
   EXPECT_THROW(g.update(0.3, 1.0, 0, INFINITY), InvalidArgument);
 }
@@ -106,7 +107,7 @@ TEST(StreamRateGovernor, RecoversLinearlyOnceTheLinkKeepsUpAndNotBeyondTheAskedR
 TEST(StreamRateGovernor, TheSummaryMedianIsOverTheTargetsSent) {
   StreamRateGovernor g(hundred_hz());
   g.update(0.0, 0.0, 0);
-  g.update(0.01, 0.0, 1);  // 50
+  g.update(0.01, 0.0, 1);   // 50
   g.update(0.02, 10.0, 0);  // held at 50
   g.update(0.03, 10.0, 0);  // 50
   g.update(0.04, 10.0, 0);  // 50

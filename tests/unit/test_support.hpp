@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Shared helpers for the host test suites: seeded random inputs and matchers.
 #pragma once
 
@@ -22,9 +23,7 @@ inline RigidTransform random_transform(std::mt19937_64& rng, double extent_mm = 
                           uniform(rng, -extent_mm, extent_mm))};
 }
 
-inline double max_abs_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff();
-}
+inline double max_abs_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).cwiseAbs().maxCoeff(); }
 
 // A FLANGE point the head can fixate: in front, 0.4 m to 5 m, within +-35 deg of the face.
 inline Point<Flange> random_fixatable_point(std::mt19937_64& rng, double min_mm = 400, double max_mm = 5000) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "test_support.hpp"
 
 namespace headkit {
@@ -124,7 +125,8 @@ TEST(ValLocation, GimbalLockReportsTZeroAndKeepsTheRotation) {
 TEST(ValLocation, NearGimbalLockTheRotationStillRoundTrips) {
   auto rng = test::make_rng(14);
   for (int i = 0; i < 2000; ++i) {
-    const double a_deg = (i % 2 ? 90.0 : -90.0) - std::copysign(std::pow(10.0, test::uniform(rng, -14, -3)), i % 2 ? 1.0 : -1.0);
+    const double a_deg = (i % 2 ? 90.0 : -90.0) -
+                         std::copysign(std::pow(10.0, test::uniform(rng, -14, -3)), i % 2 ? 1.0 : -1.0);
     const ValLocation l = ValLocation::from_degrees(0, 0, 0, test::uniform(rng, -180, 180), a_deg,
                                                     test::uniform(rng, -180, 180));
     ASSERT_TRUE(tool_in_lab(location_of(tool_in_lab(l))).is_approx(tool_in_lab(l), 1e-9)) << a_deg;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // headkit-framedump: decodes a byte stream of the headkit protocol (a capture of either
 // direction of the link) and prints each frame with its message's fields, and what was
 // rejected.   headkit-framedump [FILE]   (standard input without FILE)

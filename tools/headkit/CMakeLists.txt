@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The `headkit` command line. CLI11 parses arguments (subcommands, typed positionals,
 # negative numbers, --help everywhere); nlohmann-json writes the --json contract.
 find_package(CLI11 REQUIRED)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "axis_tuning.hpp"
 
 #include <Eigen/Dense>
@@ -14,7 +15,9 @@ namespace {
 
 constexpr double kRadPerDeg = kPi / 180;
 
-double position_deg(const device::TelemetrySample& s, int axis) { return device::deg_of_steps(s.telemetry.position[axis]); }
+double position_deg(const device::TelemetrySample& s, int axis) {
+  return device::deg_of_steps(s.telemetry.position[axis]);
+}
 double velocity_dps(const device::TelemetrySample& s, int axis) {
   return protocol::dps_of_telemetry_velocity(s.telemetry.velocity[axis]);
 }
@@ -159,14 +162,16 @@ SvgPlot tune_plot(const TuneReport& r) {
   std::snprintf(line, sizeof line, "  steady-state error %.4f deg, worst following error while moving %.3f deg",
                 r.step.steady_state_error_deg, r.step.max_following_error_deg);
   plot.add_note(line);
-  std::snprintf(line, sizeof line, "sine %.0f deg/s at %.1f Hz: tracking error RMS %.4f deg, worst %.4f deg (after 0.5 s)",
+  std::snprintf(line, sizeof line,
+                "sine %.0f deg/s at %.1f Hz: tracking error RMS %.4f deg, worst %.4f deg (after 0.5 s)",
                 r.sine.peak_speed_dps, r.sine.frequency_hz, r.sine.rms_error_deg, r.sine.max_error_deg);
   plot.add_note(line);
-  std::snprintf(line, sizeof line, "identified: inertia %.3g kg m^2 (nominal %.3g), viscous %.3g N m s, Coulomb %.3g N m",
-                r.identified.inertia_kgm2, r.identified.model_inertia_kgm2, r.identified.viscous_Nms,
-                r.identified.coulomb_Nm);
+  std::snprintf(
+      line, sizeof line, "identified: inertia %.3g kg m^2 (nominal %.3g), viscous %.3g N m s, Coulomb %.3g N m",
+      r.identified.inertia_kgm2, r.identified.model_inertia_kgm2, r.identified.viscous_Nms, r.identified.coulomb_Nm);
   plot.add_note(line);
-  std::snprintf(line, sizeof line, "suggested at %.0f rad/s: position kp %.0f /s, velocity kp %.3g N m s, ki %.3g N m/rad",
+  std::snprintf(line, sizeof line,
+                "suggested at %.0f rad/s: position kp %.0f /s, velocity kp %.3g N m s, ki %.3g N m/rad",
                 r.bandwidth_rad_s, r.suggested_gains.position_kp_per_s, r.suggested_gains.velocity_kp_Nms,
                 r.suggested_gains.velocity_ki_Nm_per_rad);
   plot.add_note(line);

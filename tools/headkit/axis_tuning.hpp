@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `headkit tune`: a step and a sine on one axis, the figures a loop tuner reads (rise,
 // settle, overshoot, steady-state and tracking error), the axis's mechanics identified
 // from the same telemetry, and the gains the project's tuning rule (drive::tune_for)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What every subcommand shares: the global options (--json, and which head) and a way to
 // finish with a result. Each command (commands/*.cpp) has its options, a `run` returning
 // a result struct, and `to_json` / `to_text` of that result; `Context::print` picks one.
@@ -12,7 +13,7 @@ namespace headkit::cli {
 
 struct Context {
   bool json = false;
-  std::string port;  // --port: the head's serial port or pty
+  std::string port;                // --port: the head's serial port or pty
   bool sim = false, qemu = false;  // --sim / --qemu: start a simulated head instead
   bool device() const { return !port.empty() || sim || qemu; }
   // Prints the JSON document with --json, else the text.

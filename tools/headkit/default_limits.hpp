@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The soft limits every head this project ships starts with (the firmware's default head
 // configuration; a head reports its own in the handshake, HeadClient::min_deg / max_deg).
 // The CLI checks against these only when no head is attached: a computed `fixate` says

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "device_process.hpp"
 
 #include <fcntl.h>
@@ -83,7 +84,7 @@ DeviceProcess::DeviceProcess(Kind kind, const std::vector<std::string>& extra_ar
                                     "(install qemu-system-arm, or set HEADKIT_QEMU_HEAD to the script)");
   }
   cmd.insert(cmd.end(), extra_args.begin(), extra_args.end());
-  description_ = kind == Kind::sim ? "headkit-sim"
+  description_ = kind == Kind::sim    ? "headkit-sim"
                  : kind == Kind::qemu ? "QEMU mps2-an386"
                                       : "QEMU mps2-an386 -icount shift=0";
   int pipe_fds[2];
@@ -114,7 +115,8 @@ DeviceProcess::DeviceProcess(Kind kind, const std::vector<std::string>& extra_ar
   const auto wait = kind == Kind::sim ? std::chrono::seconds(20) : std::chrono::seconds(300);
   const auto deadline = std::chrono::steady_clock::now() + wait;
   while (line.find('\n') == std::string::npos) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline -
+                                                                            std::chrono::steady_clock::now());
     pollfd p{stdout_fd_, POLLIN, 0};
     if (left.count() <= 0 || poll(&p, 1, static_cast<int>(left.count())) <= 0) {
       throw Error(description_ + " printed no port within " + std::to_string(wait.count()) + " s");

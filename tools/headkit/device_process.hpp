@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A simulated head started by the CLI itself: headkit-sim, or the QEMU image through
 // tools/qemu-head.sh. Both print `port: /dev/pts/N` first; this waits for that line, keeps
 // the process, and stops it (its whole process group) when destroyed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "head_link.hpp"
 
 #include "device_process.hpp"
@@ -17,7 +18,8 @@ std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t te
   std::string port = ctx.port;
   if (ctx.sim || ctx.qemu) {
     auto& device = started_device();
-    if (!device) device = std::make_unique<DeviceProcess>(ctx.sim ? DeviceProcess::Kind::sim : DeviceProcess::Kind::qemu);
+    if (!device)
+      device = std::make_unique<DeviceProcess>(ctx.sim ? DeviceProcess::Kind::sim : DeviceProcess::Kind::qemu);
     port = device->port();
   }
   if (port.empty()) {

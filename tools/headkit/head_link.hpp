@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head a device command talks to: the port --port names, or the simulated head --sim
 // / --qemu started (once per process, kept until it exits, so one command's effects are
 // there for the rest of it).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "head_report.hpp"
 
 #include <sstream>
@@ -21,7 +22,7 @@ Json axes_json(const device::HeadStatus& st) {
 }  // namespace
 
 Json status_json(const device::HeadStatus& st) {
-  return {{"firmware", st.firmware}, {"board", st.board},       {"protocol", st.protocol_version},
+  return {{"firmware", st.firmware},         {"board", st.board},     {"protocol", st.protocol_version},
           {"loop_rate_hz", st.loop_rate_hz}, {"axes", axes_json(st)}, {"faults", st.faults}};
 }
 
@@ -45,7 +46,9 @@ Json move_json(const device::MoveResult& r) {
   return doc;
 }
 
-std::string move_text(const device::MoveResult& r) { return status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms"; }
+std::string move_text(const device::MoveResult& r) {
+  return status_text(r.final) + "settled in " + fixed(r.settle_ms, 1) + " ms";
+}
 
 std::string axis_angles_text(const device::AxisAngles_deg& a, int decimals) {
   return "alt " + fixed(a[0], decimals) + "  az_left " + fixed(a[1], decimals) + "  az_right " + fixed(a[2], decimals) +

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // How the device commands print what the head reports: its status (firmware, axes,
 // faults) and a move's result (that status once settled, and the settle time). The JSON
 // keys are the README's contract ("The CLI").

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // headkit: the command line of the host library. Degrees and mm at this interface.
 #include <CLI/CLI.hpp>
 #include <cctype>
@@ -63,7 +64,8 @@ void require_strict_numbers(CLI::App& app) {
     const std::string type = option->get_type_name().substr(0, option->get_type_name().find(':'));
     const bool integer = type == "INT" || type == "UINT";
     if (!integer && type != "FLOAT" && type != "NUMBER") continue;
-    option->check(CLI::Validator([integer](std::string& s) { return strict_number_error(s, integer); }, type, "strict"));
+    option->check(
+        CLI::Validator([integer](std::string& s) { return strict_number_error(s, integer); }, type, "strict"));
   }
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) require_strict_numbers(*sub);
 }
@@ -82,9 +84,10 @@ std::string prefix_for(const CLI::App& app) {
 
 // The whole command line, from building the commands to running the one asked for.
 int run(int argc, char** argv) {
-  CLI::App app{"headkit: kinematics, cameras and stereo for the Rochester two-camera head on a PUMA arm.\n"
-               "Angles in degrees, lengths in mm, pixels in the physical (column, row) order.",
-               "headkit"};
+  CLI::App app{
+      "headkit: kinematics, cameras and stereo for the Rochester two-camera head on a PUMA arm.\n"
+      "Angles in degrees, lengths in mm, pixels in the physical (column, row) order.",
+      "headkit"};
   app.set_version_flag("--version", std::string("headkit ") + headkit::kVersion);
   app.require_subcommand(1);
   app.fallthrough();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "motor_command.hpp"
 
 #include <memory>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // enable, disable and stop have one shape: each does one thing to the head and waits for
 // the state it asks for (exit 1, naming the states and faults, if it does not come), then
 // prints that status.

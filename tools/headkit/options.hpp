@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The options several commands take, parsed one way: an eye, a VAL location (six named
 // positionals, or --loc / --tool as six numbers), a 4x4 matrix, a point, and where the
 // robot stands when a point is given in LAB (--lab, --loc, --tool). Degrees and mm here;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // How the CLI prints: a JSON document for scripts (--json) or aligned text for people.
 // Every number goes through here, and none comes out as a negative zero: a value that
 // rounds to zero at the printed precision prints as "0.000" (text) and an exact -0.0 as

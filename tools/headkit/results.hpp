@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Results more than one command returns: a 4x4 frame ({"matrix": rows}) and a VAL
 // location ({"loc": [X, Y, Z, O, A, T]}, mm and degrees).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "servo_bench.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The servo benchmark over the protocol, as the issue defines it: saccades of 10 and 20
 // deg on each axis (settle to 0.05 deg, overshoot, against the plant's time-optimal
 // bound), pursuit of a 30 deg/s sinusoid (RMS error), and the control tick's cost from
@@ -23,7 +24,7 @@ struct PursuitFigure {
 };
 struct TickFigure {
   double mean_ns, max_ns;
-  bool instructions;  // measured under QEMU -icount shift=0: ns are Cortex-M4 instructions
+  bool instructions;                // measured under QEMU -icount shift=0: ns are Cortex-M4 instructions
   double share_of_168mhz_at_10khz;  // mean instructions / 16,800
   std::string measured_on;
 };

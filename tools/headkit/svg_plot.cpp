@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "svg_plot.hpp"
 
 #include <algorithm>
@@ -83,9 +84,9 @@ std::string SvgPlot::render() const {
   for (const PlotPanel& panel : panels_) {
     Range xr, yr;
     for (const PlotSeries& s : panel.series) {
-      if (s.x.size() != s.y.size()) throw InvalidArgument("plot '" + panel.title + "': series '" + s.name + "' has " +
-                                                          std::to_string(s.x.size()) + " x and " +
-                                                          std::to_string(s.y.size()) + " y values");
+      if (s.x.size() != s.y.size())
+        throw InvalidArgument("plot '" + panel.title + "': series '" + s.name + "' has " + std::to_string(s.x.size()) +
+                              " x and " + std::to_string(s.y.size()) + " y values");
       for (size_t k = 0; k < s.x.size(); ++k) {
         if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
         xr.include(s.x[k]);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A small SVG line-plot writer for the tuning report: stacked panels sharing nothing but
 // the page, each with its own axes, "nice" ticks, a legend and lines. Hand-written because
 // SVG is a few elements and no plotting library in Debian is a C++ header away; the output

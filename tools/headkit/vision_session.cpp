@@ -1,8 +1,9 @@
+// SPDX-License-Identifier: MIT
 #include "vision_session.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 
 #include "headkit/aiming.hpp"
 #include "headkit/angles.hpp"
@@ -32,8 +33,8 @@ FixationFigure measure(const HeadGeometry& geometry, const Pose<Lab, Flange>& fl
   const StereoRig rig(geometry, reached, camera, camera);
   StereoOptions stereo;
   stereo.pixel_sigma_px = resolution_px / std::sqrt(12.0);  // rounding noise
-  const Triangulated<Lab> s = expressed_in(
-      flange, rig.triangulate(StereoMethod::optimal, detected(left, resolution_px), detected(right, resolution_px), stereo));
+  const Triangulated<Lab> s = expressed_in(flange, rig.triangulate(StereoMethod::optimal, detected(left, resolution_px),
+                                                                   detected(right, resolution_px), stereo));
   FixationFigure f{};
   f.target_lab_mm = lab;
   f.reached_deg = reached_deg;
@@ -52,8 +53,7 @@ FixationFigure measure(const HeadGeometry& geometry, const Pose<Lab, Flange>& fl
 std::vector<Eigen::Vector3d> VisionSessionOptions::default_targets() {
   // LAB points ahead of the head at INIT (it looks down LAB +Y): near, far, left, right,
   // up and down, so every axis saccades both ways.
-  return {{650, 1500, 975}, {400, 900, 800}, {900, 1200, 1150}, {650, 700, 760}, {900, 4000, 1200},
-          {450, 2000, 1100}};
+  return {{650, 1500, 975}, {400, 900, 800}, {900, 1200, 1150}, {650, 700, 760}, {900, 4000, 1200}, {450, 2000, 1100}};
 }
 
 device::SwayMotion VisionSessionOptions::default_sway() {
@@ -78,7 +78,8 @@ VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSes
     const HeadAngles aim = fixate(geometry, robot.lab_in_flange() * Point<Lab>(lab));
     head.move_to(degrees_of(aim));
     const device::MoveResult r = head.wait_settled(0.05);
-    FixationFigure f = measure(geometry, robot.flange_in_lab(), lab, positions_of(r.final), options.detector_resolution_px);
+    FixationFigure f = measure(geometry, robot.flange_in_lab(), lab, positions_of(r.final),
+                               options.detector_resolution_px);
     f.target_deg = degrees_of(aim);
     f.settle_ms = r.settle_ms;
     report.fixations.push_back(f);
@@ -117,8 +118,8 @@ VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSes
       continue;
     }
     const auto samples = head.stop_recording();
-    const device::GazeError e =
-        device::gaze_error(samples, geometry, Intrinsics(), held, motion, run.start_host_us, options.sway_seconds);
+    const device::GazeError e = device::gaze_error(samples, geometry, Intrinsics(), held, motion, run.start_host_us,
+                                                   options.sway_seconds);
     if (e.left_px.empty()) throw device::DeviceTimeout("no telemetry arrived while the arm moved");
     std::vector<double> latency_ms;
     for (const auto& s : samples) latency_ms.push_back((s.received_host_us - s.host_time_us) * 1e-3);
@@ -139,8 +140,8 @@ VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSes
   const HeadAngles aim = fixate(geometry, end.inverse() * held);
   head.move_to(degrees_of(aim));
   const device::MoveResult settled = head.wait_settled(0.05);
-  report.after_hold =
-      measure(geometry, end, options.held_target_lab_mm, positions_of(settled.final), options.detector_resolution_px);
+  report.after_hold = measure(geometry, end, options.held_target_lab_mm, positions_of(settled.final),
+                              options.detector_resolution_px);
   report.after_hold.target_deg = degrees_of(aim);
   report.after_hold.settle_ms = settled.settle_ms;
   return report;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The main job: a vision-style session on a head (real, simulated or the QEMU image).
 // 1. Fixate a sequence of LAB points from the robot's location: each saccade's settle
 //    time and where the point then lands in each eye (px from the centre).
@@ -48,7 +49,7 @@ struct VisionSessionOptions {
   device::SwayMotion sway = default_sway();
   double sway_seconds = 2.0;
   double stream_hz = 100;
-  double min_stream_hz = 10;  // the least hold_gaze slows to while the link falls behind
+  double min_stream_hz = 10;                 // the least hold_gaze slows to while the link falls behind
   double detector_resolution_px = 1.0 / 16;  // pixels are reported rounded to this
 
   static std::vector<Eigen::Vector3d> default_targets();
@@ -60,8 +61,8 @@ struct VisionSessionReport {
   std::vector<FixationFigure> fixations;
   Eigen::Vector3d held_target_lab_mm;
   double peak_flange_speed_mm_s, peak_flange_rate_dps;  // of the sway, sampled
-  std::vector<GazeHoldFigure> holds;                   // with, then without feed-forward
-  FixationFigure after_hold;  // the held point triangulated at the end of the sway
+  std::vector<GazeHoldFigure> holds;                    // with, then without feed-forward
+  FixationFigure after_hold;                            // the held point triangulated at the end of the sway
 };
 
 VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSessionOptions& options = {});

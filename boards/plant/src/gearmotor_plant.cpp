@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/plant/gearmotor_plant.hpp"
 
 #include "headkit/shared/float_math.hpp"
@@ -96,7 +97,8 @@ void GearmotorPlant::substep(float h, drive::Bridge mode, float volts) {
   }
   // Inside the gap: each side on its own (the load coasts; its bearings' friction is taken
   // into the motor-side figure, so the load only keeps its momentum).
-  motor_velocity_ = integrate_velocity(motor_velocity_, motor_torque, motor_friction_, motor_viscous_, motor_inertia_, h);
+  motor_velocity_ = integrate_velocity(motor_velocity_, motor_torque, motor_friction_, motor_viscous_, motor_inertia_,
+                                       h);
   motor_angle_ += h * motor_velocity_;
   load_angle_ += h * load_velocity_;
   const float new_gap = motor_angle_ - load_angle_;

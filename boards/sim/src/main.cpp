@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // headkit-sim: the simulated head in real time, serving the protocol on a pseudo-terminal.
 // The first line on stdout is `port: /dev/pts/N`; point a host session at it. Runs until
 // SIGINT/SIGTERM. Every millisecond of wall time it runs the control ticks that are due,

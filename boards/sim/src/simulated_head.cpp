@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/sim/simulated_head.hpp"
 
 #include <cmath>

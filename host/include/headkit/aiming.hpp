@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Pointing the eyes (report section 10), with the target taken relative to the tilt axis
 // (docs/conventions.md, "Where the report is corrected"). The optic axis of each eye lies
 // in the plane y' = ALT_OFFSET of the frame rotated by the altitude, and passes through the

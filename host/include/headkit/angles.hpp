@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Degrees and radians. The library works in radians; user interfaces speak degrees.
 #pragma once
 

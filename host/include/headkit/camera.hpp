@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The pinhole camera of report section 4: (x_hat, y_hat) = (f x/z + cx, f s y/z + cy),
 // camera Z along the optic axis, X right, Y down; pixels in the physical (column, row)
 // convention with the origin at the upper-left corner (PhysPixel: cx = cy = 255).

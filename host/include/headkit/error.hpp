@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Errors the host library throws. Each message names what was wrong and with what value,
 // so a vision program (or the CLI, which prints it on one line) can say why.
 #pragma once

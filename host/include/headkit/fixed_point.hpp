@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The firmware's fixed-point path (shared/), run from the host: the same code, bit for bit,
 // that the head controller runs, with the host's types in and out, so a vision program can
 // see exactly what the firmware will do and how far it is from the double result.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The report's "one obvious lack": at what rates to move the eyes so they stay on a
 // point while the head (FLANGE) moves, and how a point moves in the image.
 #pragma once
@@ -29,8 +30,7 @@ struct HeadRates {
 Eigen::Matrix3d fixation_jacobian(const HeadGeometry& head, const Point<Flange>& target);
 
 // d(target in FLANGE)/dt = M [v; w] for a LAB point fixed while FLANGE moves: 3 x 6.
-Eigen::Matrix<double, 3, 6> flange_point_velocity_jacobian(const Pose<Lab, Flange>& flange,
-                                                           const Point<Lab>& target);
+Eigen::Matrix<double, 3, 6> flange_point_velocity_jacobian(const Pose<Lab, Flange>& flange, const Point<Lab>& target);
 
 // The gaze Jacobian G (3 x 6): the head rates G [v; w] that keep both eyes fixated on a
 // LAB point while FLANGE moves with twist (v, w).

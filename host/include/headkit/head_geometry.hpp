@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head's kinematic chain in FLANGE (report sections 5, 6 and 8, Table 1 A9..A14):
 //   CamAxis = A9 A10          = Trans(0, NECK, 0) Trans(EYE_X, 0, 0)
 //   CamPos  = CamAxis A11..A14 = CamAxis Rx(alt) Trans(0, ALT_OFFSET, 0) Ry(az) Trans(0, 0, AZ_OFFSET)
@@ -60,8 +61,8 @@ RigidTransform cam_pos_transform(const HeadGeometry& head, Eye eye, double alt_r
 // Section 8 inverse: the (alt, az) that produce a CamPos. A transform that no (alt, az)
 // produces (off by more than tolerance_mm in position, or tolerance in rotation
 // entries) throws InvalidArgument saying by how much.
-EyeAngles cam_pos_angles(const HeadGeometry& head, Eye eye, const RigidTransform& cam_pos,
-                         double tolerance_mm = 1e-6, double tolerance = 1e-9);
+EyeAngles cam_pos_angles(const HeadGeometry& head, Eye eye, const RigidTransform& cam_pos, double tolerance_mm = 1e-6,
+                         double tolerance = 1e-9);
 
 // The frame-typed forms.
 template <Eye E>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Everything of the host library in one include.
 #pragma once
 

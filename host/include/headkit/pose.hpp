@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Frame-typed rigid transforms and points. Pose<To, From> maps coordinates in From to
 // coordinates in To; read it as "From expressed in To" (Pose<Lab, Flange> is the report's
 // T8, FLANGE in LAB). Composition only compiles when the inner frames match:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // PUMA forward kinematics: joint angles (VAL "precision point") -> T6, TOOL, Loc.
 //
 // The arm is a table of standard Denavit-Hartenberg rows, each Rz(dir*q + offset) Tz(d)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Untyped rigid transforms on Eigen: the report's section 14 library (rotations about
 // x/y/z, translate, invert, compose, transform a point, normalize a homogeneous point).
 // Frame-typed poses (pose.hpp) are built from these; chains of link transforms such as

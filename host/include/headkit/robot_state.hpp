@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The report's section 15 state structures in modern form: Camera, HeadConfig and
 // RobotConfig, whose update functions (Head_Move, Rob_Move, Rob_Set_Tool) recompute and
 // cache the partial products of the LAB -> CamPos chain, so reading a frame is free.
@@ -46,15 +47,18 @@ class HeadConfig {
 
   template <Eye E>
   const Pose<Flange, frame::CamAxis<E>>& cam_axis() const {
-    if constexpr (E == Eye::left) return cam_axis_left_; else return cam_axis_right_;
+    if constexpr (E == Eye::left) return cam_axis_left_;
+    else return cam_axis_right_;
   }
   template <Eye E>
   const Pose<Flange, frame::CamPos<E>>& cam_pos() const {
-    if constexpr (E == Eye::left) return cam_pos_left_; else return cam_pos_right_;
+    if constexpr (E == Eye::left) return cam_pos_left_;
+    else return cam_pos_right_;
   }
   template <Eye E>
   const Pose<frame::CamPos<E>, Flange>& cam_pos_inverse() const {
-    if constexpr (E == Eye::left) return cam_pos_left_inv_; else return cam_pos_right_inv_;
+    if constexpr (E == Eye::left) return cam_pos_left_inv_;
+    else return cam_pos_right_inv_;
   }
 
   StereoRig stereo_rig() const {
@@ -108,17 +112,17 @@ class RobotConfig {
   // Head_Move through the robot, for symmetry with the report's calls.
   void move_head(const HeadAngles& angles) { head_.move(angles); }
 
-  const ValLocation& location() const { return location_; }        // Rob_Location
-  const ValLocation& tool_location() const { return tool_; }       // Rob_Tool
+  const ValLocation& location() const { return location_; }             // Rob_Location
+  const ValLocation& tool_location() const { return tool_; }            // Rob_Tool
   const std::optional<JointAngles>& joints() const { return joints_; }  // known after move_joints
   const PumaParameters& arm() const { return arm_; }
   const HeadConfig& head() const { return head_; }
   HeadConfig& head() { return head_; }
   Timestamp modified() const { return modified_; }
 
-  const Pose<Lab, Tool>& tool_in_lab() const { return tool_in_lab_; }   // T7
-  const Pose<T6, Tool>& tool_in_t6() const { return tool_in_t6_; }      // A7
-  const Pose<Lab, T6>& t6_in_lab() const { return t6_in_lab_; }         // T6
+  const Pose<Lab, Tool>& tool_in_lab() const { return tool_in_lab_; }           // T7
+  const Pose<T6, Tool>& tool_in_t6() const { return tool_in_t6_; }              // A7
+  const Pose<Lab, T6>& t6_in_lab() const { return t6_in_lab_; }                 // T6
   const Pose<Tool, Flange>& flange_in_tool() const { return flange_in_tool_; }  // A8
   const Pose<Lab, Flange>& flange_in_lab() const { return flange_in_lab_; }     // Rob_FLANGE (T8)
   const Pose<Flange, Lab>& lab_in_flange() const { return lab_in_flange_; }     // Rob_Fl_Inv

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Stereo triangulation from the two eyes' pixels (report sections 11 and 12, plus an
 // optimal L2 method). A StereoRig holds everything fixed for one head configuration,
 // so each point costs only the per-point arithmetic.
@@ -44,8 +45,8 @@ enum class StereoStatus : std::uint8_t {
 const char* stereo_status_name(StereoStatus status);
 
 struct StereoOptions {
-  bool covariance = true;      // first-order covariance of the point (costs 8 extra solves)
-  double pixel_sigma_px = 1.0; // standard deviation of each pixel coordinate's noise
+  bool covariance = true;       // first-order covariance of the point (costs 8 extra solves)
+  double pixel_sigma_px = 1.0;  // standard deviation of each pixel coordinate's noise
   double min_parallax_rad = 1e-6;
 };
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // VAL locations (X, Y, Z, O, A, T) and the TOOL, T6, NULLTOOL and FLANGE frames (report
 // sections 3, 7 and 9, corrected as docs/conventions.md records).
 //
@@ -20,8 +21,7 @@ struct ValLocation {
   double x_mm = 0, y_mm = 0, z_mm = 0;
   double o_rad = 0, a_rad = 0, t_rad = 0;
 
-  static ValLocation from_degrees(double x_mm, double y_mm, double z_mm, double o_deg, double a_deg,
-                                  double t_deg);
+  static ValLocation from_degrees(double x_mm, double y_mm, double z_mm, double o_deg, double a_deg, double t_deg);
   static ValLocation from_degrees(const std::array<double, 6>& xyzoat);
   // (X, Y, Z mm, O, A, T deg), VAL's own units.
   std::array<double, 6> to_degrees() const;

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """headkit for Python vision programs.
 
 Frames (Pose, which knows its frames), VAL locations, the head's chain, fixation,

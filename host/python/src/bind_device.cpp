@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head's device session. Radians in and out, as everywhere in the Python API (the C++
 // HeadClient speaks degrees; the conversion is here, at the edge). Blocking calls release
 // the GIL, so a program's other threads (a camera grabber) keep running while the head moves.
@@ -68,9 +69,10 @@ device::AxisAngles_deg degrees_of_three(const std::vector<double>& v, const char
 }  // namespace
 
 void bind_device(py::module_& m) {
-  py::class_<device::SwayMotion>(m, "SwayMotion",
-                                 "FLANGE swaying from rest and back about `centre` (a Pose(LAB <- FLANGE)): along `direction` and about `axis` "
-                                 "(LAB), both on -cos(2 pi f t)/2, peaking at the given speeds")
+  py::class_<device::SwayMotion>(
+      m, "SwayMotion",
+      "FLANGE swaying from rest and back about `centre` (a Pose(LAB <- FLANGE)): along `direction` and about `axis` "
+      "(LAB), both on -cos(2 pi f t)/2, peaking at the given speeds")
       .def(py::init([](const py::object& centre, const Array& direction, double peak_speed_mm_s, const Array& axis,
                        double peak_rate_rad_s, double frequency_hz) {
              device::SwayMotion s;
@@ -85,11 +87,14 @@ void bind_device(py::module_& m) {
            }),
            py::arg("centre"), py::arg("direction"), py::arg("peak_speed_mm_s"), py::arg("axis"),
            py::arg("peak_rate_rad_s"), py::arg("frequency_hz") = 1.0)
-      .def("at", [](const device::SwayMotion& s, double t_s) {
-             const device::FlangeState f = s.at(t_s);
-             return py::make_tuple(named(f.pose), Eigen::Vector3d(f.twist.linear_mm_s),
-                                   Eigen::Vector3d(f.twist.angular_rad_s));
-           }, py::arg("t_s"), "(Pose(LAB <- FLANGE), origin velocity mm/s, angular velocity rad/s) at t seconds");
+      .def(
+          "at",
+          [](const device::SwayMotion& s, double t_s) {
+            const device::FlangeState f = s.at(t_s);
+            return py::make_tuple(named(f.pose), Eigen::Vector3d(f.twist.linear_mm_s),
+                                  Eigen::Vector3d(f.twist.angular_rad_s));
+          },
+          py::arg("t_s"), "(Pose(LAB <- FLANGE), origin velocity mm/s, angular velocity rad/s) at t seconds");
 
   py::class_<HeadClient>(m, "HeadClient", "The head over its serial protocol: radians in and out")
       .def(py::init([](const std::string& port, uint16_t telemetry_hz) {
@@ -98,7 +103,8 @@ void bind_device(py::module_& m) {
            }),
            py::arg("port"), py::arg("telemetry_hz") = 1000,
            "open a serial port or pty (headkit-sim prints its own), handshake, start telemetry")
-      .def("status", [](HeadClient& h) {
+      .def("status",
+           [](HeadClient& h) {
              HeadStatus st;
              {
                py::gil_scoped_release unlocked;
@@ -106,89 +112,124 @@ void bind_device(py::module_& m) {
              }
              return status_dict(st);
            })
-      .def("enable", [](HeadClient& h, uint8_t mask) { py::gil_scoped_release u; h.enable(mask); },
-           py::arg("axis_mask") = 7)
-      .def("disable", [](HeadClient& h, uint8_t mask) { py::gil_scoped_release u; h.disable(mask); },
-           py::arg("axis_mask") = 7)
-      .def("estop", [](HeadClient& h) { py::gil_scoped_release u; h.estop(); })
-      .def("limits_rad", [](const HeadClient& h) {
-             py::list out;
-             for (int a = 0; a < 3; ++a) out.append(py::make_tuple(deg_to_rad(h.min_deg(a)), deg_to_rad(h.max_deg(a))));
-             return out;
-           }, "[(min, max)] radians per axis, the soft limits the firmware reported")
-      .def("move_to", [](HeadClient& h, const std::vector<double>& target) {
-             const auto t = degrees_of_three(target, "target_rad");
+      .def(
+          "enable",
+          [](HeadClient& h, uint8_t mask) {
+            py::gil_scoped_release u;
+            h.enable(mask);
+          },
+          py::arg("axis_mask") = 7)
+      .def(
+          "disable",
+          [](HeadClient& h, uint8_t mask) {
+            py::gil_scoped_release u;
+            h.disable(mask);
+          },
+          py::arg("axis_mask") = 7)
+      .def("estop",
+           [](HeadClient& h) {
              py::gil_scoped_release u;
-             h.move_to(t);
-           }, py::arg("target_rad"),
-           "a saccade to (alt, az_left, az_right) radians (what fixate and fixate_lab return); refused beyond a "
-           "soft limit")
-      .def("wait_settled", [](HeadClient& h, double tolerance_rad, double timeout_s) {
-             device::MoveResult r;
-             {
-               py::gil_scoped_release u;
-               r = h.wait_settled(rad_to_deg(tolerance_rad), std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
-             }
-             py::dict d = status_dict(r.final);
-             d["settle_ms"] = r.settle_ms;
-             return d;
-           }, py::arg("tolerance_rad") = deg_to_rad(0.05), py::arg("timeout_s") = 3.0,
-           "waits until every axis holds within tolerance of the last target; its status and settle_ms")
-      .def("look", [](HeadClient& h, const std::string& eye, double x_px, double y_px) {
-             const Eye e = eye_of(eye);
-             device::AxisAngles_deg target{};
-             {
-               py::gil_scoped_release u;
-               target = h.look(e, x_px, y_px);
-             }
-             return angles_tuple(device::radians_of(target));
-           }, py::arg("eye"), py::arg("x_px"), py::arg("y_px"),
-           "centre a pixel in one eye; the target (alt, az_left, az_right), radians")
-      .def("track", [](HeadClient& h, const std::vector<double>& position, const std::vector<double>& velocity,
-                       double at_host_us) {
-             const auto p = degrees_of_three(position, "position_rad"), v = degrees_of_three(velocity, "velocity_rad_s");
-             py::gil_scoped_release u;
-             h.track(p, v, at_host_us);
-           }, py::arg("position_rad"), py::arg("velocity_rad_s"), py::arg("at_host_us"),
-           "a pursuit target: where the axes are at host time at_host_us (see host_time_us) and how fast they move")
-      .def("host_time_us", [](HeadClient& h) { return static_cast<double>(h.session().host_time_us()); },
-           "the session's clock, us: the time base of track() and of recordings")
+             h.estop();
+           })
+      .def(
+          "limits_rad",
+          [](const HeadClient& h) {
+            py::list out;
+            for (int a = 0; a < 3; ++a) out.append(py::make_tuple(deg_to_rad(h.min_deg(a)), deg_to_rad(h.max_deg(a))));
+            return out;
+          },
+          "[(min, max)] radians per axis, the soft limits the firmware reported")
+      .def(
+          "move_to",
+          [](HeadClient& h, const std::vector<double>& target) {
+            const auto t = degrees_of_three(target, "target_rad");
+            py::gil_scoped_release u;
+            h.move_to(t);
+          },
+          py::arg("target_rad"),
+          "a saccade to (alt, az_left, az_right) radians (what fixate and fixate_lab return); refused beyond a "
+          "soft limit")
+      .def(
+          "wait_settled",
+          [](HeadClient& h, double tolerance_rad, double timeout_s) {
+            device::MoveResult r;
+            {
+              py::gil_scoped_release u;
+              r = h.wait_settled(rad_to_deg(tolerance_rad),
+                                 std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
+            }
+            py::dict d = status_dict(r.final);
+            d["settle_ms"] = r.settle_ms;
+            return d;
+          },
+          py::arg("tolerance_rad") = deg_to_rad(0.05), py::arg("timeout_s") = 3.0,
+          "waits until every axis holds within tolerance of the last target; its status and settle_ms")
+      .def(
+          "look",
+          [](HeadClient& h, const std::string& eye, double x_px, double y_px) {
+            const Eye e = eye_of(eye);
+            device::AxisAngles_deg target{};
+            {
+              py::gil_scoped_release u;
+              target = h.look(e, x_px, y_px);
+            }
+            return angles_tuple(device::radians_of(target));
+          },
+          py::arg("eye"), py::arg("x_px"), py::arg("y_px"),
+          "centre a pixel in one eye; the target (alt, az_left, az_right), radians")
+      .def(
+          "track",
+          [](HeadClient& h, const std::vector<double>& position, const std::vector<double>& velocity,
+             double at_host_us) {
+            const auto p = degrees_of_three(position, "position_rad"), v = degrees_of_three(velocity, "velocity_rad_s");
+            py::gil_scoped_release u;
+            h.track(p, v, at_host_us);
+          },
+          py::arg("position_rad"), py::arg("velocity_rad_s"), py::arg("at_host_us"),
+          "a pursuit target: where the axes are at host time at_host_us (see host_time_us) and how fast they move")
+      .def(
+          "host_time_us", [](HeadClient& h) { return static_cast<double>(h.session().host_time_us()); },
+          "the session's clock, us: the time base of track() and of recordings")
       .def("start_recording", &HeadClient::start_recording)
-      .def("stop_recording", [](HeadClient& h) { return recording_dict(h.stop_recording()); },
-           "every telemetry frame since start_recording(): host_time_us (N,), position_rad, velocity_rad_s, "
-           "effort_percent (N, 3)")
-      .def("hold_gaze", [](HeadClient& h, const Array& target_lab, const device::SwayMotion& sway, double duration_s,
-                           bool feed_forward, double stream_hz) {
-             const Point<Lab> target(vector3(target_lab, "target_lab_mm"));
-             device::GazeHoldOptions o;
-             o.feed_forward = feed_forward;
-             o.stream_hz = stream_hz;
-             device::GazeError e;
-             {
-               py::gil_scoped_release u;
-               const HeadGeometry geometry;
-               h.start_recording();
-               double start_us = 0;
-               try {
-                 start_us = device::hold_gaze(h, geometry, target, sway.motion(), duration_s, o);
-               } catch (...) {
-                 h.stop_recording();
-                 throw;
-               }
-               e = device::gaze_error(h.stop_recording(), geometry, Intrinsics(), target, sway.motion(), start_us,
-                                      duration_s);
-             }
-             py::dict d;
-             d["worst_px"] = py::make_tuple(e.worst_left_px(), e.worst_right_px());
-             d["rms_px"] = py::make_tuple(e.rms_left_px(), e.rms_right_px());
-             d["time_s"] = e.time_s;
-             d["left_px"] = e.left_px;
-             d["right_px"] = e.right_px;
-             return d;
-           }, py::arg("target_lab_mm"), py::arg("sway"), py::arg("duration_s"), py::arg("feed_forward") = true,
-           py::arg("stream_hz") = 100.0,
-           "keep both eyes on a LAB point while FLANGE follows `sway` (the simulated arm): saccade there, stream "
-           "angles and gaze-Jacobian rates; each eye's pixel error per telemetry frame, worst and RMS")
+      .def(
+          "stop_recording", [](HeadClient& h) { return recording_dict(h.stop_recording()); },
+          "every telemetry frame since start_recording(): host_time_us (N,), position_rad, velocity_rad_s, "
+          "effort_percent (N, 3)")
+      .def(
+          "hold_gaze",
+          [](HeadClient& h, const Array& target_lab, const device::SwayMotion& sway, double duration_s,
+             bool feed_forward, double stream_hz) {
+            const Point<Lab> target(vector3(target_lab, "target_lab_mm"));
+            device::GazeHoldOptions o;
+            o.feed_forward = feed_forward;
+            o.stream_hz = stream_hz;
+            device::GazeError e;
+            {
+              py::gil_scoped_release u;
+              const HeadGeometry geometry;
+              h.start_recording();
+              double start_us = 0;
+              try {
+                start_us = device::hold_gaze(h, geometry, target, sway.motion(), duration_s, o);
+              } catch (...) {
+                h.stop_recording();
+                throw;
+              }
+              e = device::gaze_error(h.stop_recording(), geometry, Intrinsics(), target, sway.motion(), start_us,
+                                     duration_s);
+            }
+            py::dict d;
+            d["worst_px"] = py::make_tuple(e.worst_left_px(), e.worst_right_px());
+            d["rms_px"] = py::make_tuple(e.rms_left_px(), e.rms_right_px());
+            d["time_s"] = e.time_s;
+            d["left_px"] = e.left_px;
+            d["right_px"] = e.right_px;
+            return d;
+          },
+          py::arg("target_lab_mm"), py::arg("sway"), py::arg("duration_s"), py::arg("feed_forward") = true,
+          py::arg("stream_hz") = 100.0,
+          "keep both eyes on a LAB point while FLANGE follows `sway` (the simulated arm): saccade there, stream "
+          "angles and gaze-Jacobian rates; each eye's pixel error per telemetry frame, worst and RMS")
       // `with HeadClient(port) as head:` switches the motors off on the way out.
       .def("__enter__", [](py::object self) { return self; })
       .def("__exit__", [](HeadClient& h, py::object, py::object, py::object) {

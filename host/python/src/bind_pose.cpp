@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Frames at run time (Pose with its frames' names) and the head's chain: HeadGeometry,
 // CamAxis, CamPos and its inverse (report sections 5, 6 and 8).
 #include <pybind11/eigen.h>
@@ -67,17 +68,25 @@ void bind_pose(py::module_& m) {
            py::arg("to_frame"), py::arg("from_frame"), py::arg("matrix"), "checked to be rigid")
       .def_readonly("to_frame", &NamedPose::to)
       .def_readonly("from_frame", &NamedPose::from)
-      .def_property_readonly("matrix", [](const NamedPose& p) { return matrix4(p.transform.matrix()); }, "4 x 4")
+      .def_property_readonly(
+          "matrix", [](const NamedPose& p) { return matrix4(p.transform.matrix()); }, "4 x 4")
       .def_property_readonly("rotation", [](const NamedPose& p) { return Eigen::Matrix3d(p.transform.rotation()); })
-      .def_property_readonly("translation",
-                             [](const NamedPose& p) { return Eigen::Vector3d(p.transform.translation()); }, "mm")
-      .def("inverse", [](const NamedPose& p) { return NamedPose{p.from, p.to, p.transform.inverse()}; },
-           "Pose(from_frame <- to_frame)")
+      .def_property_readonly(
+          "translation", [](const NamedPose& p) { return Eigen::Vector3d(p.transform.translation()); }, "mm")
+      .def(
+          "inverse",
+          [](const NamedPose& p) {
+            return NamedPose{p.from, p.to, p.transform.inverse()};
+          },
+          "Pose(from_frame <- to_frame)")
       .def("__matmul__", &compose, py::is_operator())
       .def("__matmul__", &apply, py::is_operator())
-      .def("is_approx", [](const NamedPose& a, const NamedPose& b, double tolerance) {
-             return a.to == b.to && a.from == b.from && a.transform.is_approx(b.transform, tolerance);
-           }, py::arg("other"), py::arg("tolerance") = 1e-9, "same frames and the same transform within tolerance")
+      .def(
+          "is_approx",
+          [](const NamedPose& a, const NamedPose& b, double tolerance) {
+            return a.to == b.to && a.from == b.from && a.transform.is_approx(b.transform, tolerance);
+          },
+          py::arg("other"), py::arg("tolerance") = 1e-9, "same frames and the same transform within tolerance")
       // np.asarray(pose), np.allclose(pose, m) and friends see the 4 x 4 matrix.
       .def("__array__", [](const NamedPose& p, py::args, py::kwargs) { return matrix4(p.transform.matrix()); })
       .def("__repr__", [](const NamedPose& p) {
@@ -87,7 +96,10 @@ void bind_pose(py::module_& m) {
       });
 
   py::class_<AngleRange>(m, "AngleRange", "An interval of angles, radians")
-      .def(py::init([](double lo, double hi) { return AngleRange{lo, hi}; }), py::arg("min_rad"), py::arg("max_rad"))
+      .def(py::init([](double lo, double hi) {
+             return AngleRange{lo, hi};
+           }),
+           py::arg("min_rad"), py::arg("max_rad"))
       .def_readwrite("min_rad", &AngleRange::min_rad)
       .def_readwrite("max_rad", &AngleRange::max_rad)
       .def("contains", &AngleRange::contains, py::arg("angle_rad"));
@@ -108,21 +120,30 @@ void bind_pose(py::module_& m) {
         return s.str();
       });
 
-  m.def("cam_axis", [](const std::string& eye, const HeadGeometry& g) {
-          const Eye e = eye_of(eye);
-          return NamedPose{"FLANGE", e == Eye::left ? CamAxisL::name : CamAxisR::name, cam_axis_transform(g, e)};
-        }, py::arg("eye"), py::arg("geometry") = HeadGeometry(), "CamAxis of 'left' or 'right' in FLANGE");
-  m.def("cam_pos", [](const std::string& eye, double alt_rad, double az_rad, const HeadGeometry& g) {
-          const Eye e = eye_of(eye);
-          return NamedPose{"FLANGE", e == Eye::left ? CamL::name : CamR::name, cam_pos_transform(g, e, alt_rad, az_rad)};
-        }, py::arg("eye"), py::arg("alt_rad"), py::arg("az_rad"), py::arg("geometry") = HeadGeometry(),
-        "CamPos of one eye in FLANGE at (alt, az) radians; .inverse() is FLANGE in CamPos");
-  m.def("cam_pos_angles", [](const std::string& eye, const py::object& cam_pos, const HeadGeometry& g) {
-          const Eye e = eye_of(eye);
-          const RigidTransform t = transform_of(cam_pos, "FLANGE", e == Eye::left ? CamL::name : CamR::name, "cam_pos");
-          return eye_angles_tuple(cam_pos_angles(g, e, t));
-        }, py::arg("eye"), py::arg("cam_pos"), py::arg("geometry") = HeadGeometry(),
-        "the section 8 inverse: (alt, az) radians that produce a CamPos; InvalidArgument if none does");
+  m.def(
+      "cam_axis",
+      [](const std::string& eye, const HeadGeometry& g) {
+        const Eye e = eye_of(eye);
+        return NamedPose{"FLANGE", e == Eye::left ? CamAxisL::name : CamAxisR::name, cam_axis_transform(g, e)};
+      },
+      py::arg("eye"), py::arg("geometry") = HeadGeometry(), "CamAxis of 'left' or 'right' in FLANGE");
+  m.def(
+      "cam_pos",
+      [](const std::string& eye, double alt_rad, double az_rad, const HeadGeometry& g) {
+        const Eye e = eye_of(eye);
+        return NamedPose{"FLANGE", e == Eye::left ? CamL::name : CamR::name, cam_pos_transform(g, e, alt_rad, az_rad)};
+      },
+      py::arg("eye"), py::arg("alt_rad"), py::arg("az_rad"), py::arg("geometry") = HeadGeometry(),
+      "CamPos of one eye in FLANGE at (alt, az) radians; .inverse() is FLANGE in CamPos");
+  m.def(
+      "cam_pos_angles",
+      [](const std::string& eye, const py::object& cam_pos, const HeadGeometry& g) {
+        const Eye e = eye_of(eye);
+        const RigidTransform t = transform_of(cam_pos, "FLANGE", e == Eye::left ? CamL::name : CamR::name, "cam_pos");
+        return eye_angles_tuple(cam_pos_angles(g, e, t));
+      },
+      py::arg("eye"), py::arg("cam_pos"), py::arg("geometry") = HeadGeometry(),
+      "the section 8 inverse: (alt, az) radians that produce a CamPos; InvalidArgument if none does");
 }
 
 }  // namespace headkit::python

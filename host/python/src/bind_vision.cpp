@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The camera, projection and stereo over NumPy batches, aiming from a pixel, and the gaze
 // and image Jacobians. Angles in radians.
 #include <pybind11/eigen.h>
@@ -50,29 +51,38 @@ void bind_vision(py::module_& m) {
       .def_readwrite("centre_x_px", &Intrinsics::centre_x_px)
       .def_readwrite("centre_y_px", &Intrinsics::centre_y_px)
       .def("validate", &Intrinsics::validate, "raises InvalidArgument unless f, s are positive and the centre finite")
-      .def("project", [](const Intrinsics& c, const Array& points) {
-             c.validate();
-             return project_through(c, RigidTransform::identity(), points);
-           }, py::arg("points_camera_mm"), "camera-frame points (N, 3) to pixels (N, 2)");
+      .def(
+          "project",
+          [](const Intrinsics& c, const Array& points) {
+            c.validate();
+            return project_through(c, RigidTransform::identity(), points);
+          },
+          py::arg("points_camera_mm"), "camera-frame points (N, 3) to pixels (N, 2)");
 
-  m.def("project", [](const std::string& eye, double alt, double az, const Array& points, const Intrinsics& camera,
-                      const HeadGeometry& g) {
-          const RigidTransform cam = cam_pos_transform(g, eye_of(eye), alt, az);
-          return project_through(camera, cam.inverse(), points);
-        }, py::arg("eye"), py::arg("alt_rad"), py::arg("az_rad"), py::arg("points_flange_mm"),
-        py::arg("camera") = Intrinsics(), py::arg("geometry") = HeadGeometry(),
-        "FLANGE points (N, 3) to pixels (N, 2) in one eye at (alt, az) radians; raises BehindCamera");
+  m.def(
+      "project",
+      [](const std::string& eye, double alt, double az, const Array& points, const Intrinsics& camera,
+         const HeadGeometry& g) {
+        const RigidTransform cam = cam_pos_transform(g, eye_of(eye), alt, az);
+        return project_through(camera, cam.inverse(), points);
+      },
+      py::arg("eye"), py::arg("alt_rad"), py::arg("az_rad"), py::arg("points_flange_mm"),
+      py::arg("camera") = Intrinsics(), py::arg("geometry") = HeadGeometry(),
+      "FLANGE points (N, 3) to pixels (N, 2) in one eye at (alt, az) radians; raises BehindCamera");
 
-  m.def("centre_pixel", [](const std::string& eye, const std::pair<double, double>& current, const Array& pixel,
-                           double depth_mm, const Intrinsics& camera, const HeadGeometry& g) {
-          const EyeAngles a = centre_pixel(g, camera, eye_of(eye), {current.first, current.second},
-                                           pixel_of(pixel, "the pixel"), depth_mm);
-          return py::make_tuple(a.alt_rad, a.az_rad);
-        }, py::arg("eye"), py::arg("current_rad"), py::arg("pixel"),
-        py::arg("depth_mm") = std::numeric_limits<double>::infinity(), py::arg("camera") = Intrinsics(),
-        py::arg("geometry") = HeadGeometry(),
-        "the eye's new (alt, az) radians, from (alt, az) now, that bring what is seen at the pixel to the image "
-        "centre, exactly, for a point at camera depth depth_mm on that pixel's ray (default: a direction)");
+  m.def(
+      "centre_pixel",
+      [](const std::string& eye, const std::pair<double, double>& current, const Array& pixel, double depth_mm,
+         const Intrinsics& camera, const HeadGeometry& g) {
+        const EyeAngles a = centre_pixel(g, camera, eye_of(eye), {current.first, current.second},
+                                         pixel_of(pixel, "the pixel"), depth_mm);
+        return py::make_tuple(a.alt_rad, a.az_rad);
+      },
+      py::arg("eye"), py::arg("current_rad"), py::arg("pixel"),
+      py::arg("depth_mm") = std::numeric_limits<double>::infinity(), py::arg("camera") = Intrinsics(),
+      py::arg("geometry") = HeadGeometry(),
+      "the eye's new (alt, az) radians, from (alt, az) now, that bring what is seen at the pixel to the image "
+      "centre, exactly, for a point at camera depth depth_mm on that pixel's ray (default: a direction)");
 
   py::enum_<StereoStatus>(m, "StereoStatus")
       .value("ok", StereoStatus::ok)
@@ -82,51 +92,66 @@ void bind_vision(py::module_& m) {
 
   py::class_<StereoRig>(m, "StereoRig", "Both eyes at given angles (radians): triangulation in FLANGE")
       .def(py::init([](double alt, double az_l, double az_r, const Intrinsics& l, const Intrinsics& r,
-                       const HeadGeometry& g) { return StereoRig(g, {alt, az_l, az_r}, l, r); }),
+                       const HeadGeometry& g) {
+             return StereoRig(g, {alt, az_l, az_r}, l, r);
+           }),
            py::arg("alt_rad"), py::arg("az_left_rad"), py::arg("az_right_rad"), py::arg("left") = Intrinsics(),
            py::arg("right") = Intrinsics(), py::arg("geometry") = HeadGeometry())
-      .def("triangulate", [](const StereoRig& rig, const Array& l, const Array& r, const std::string& method) {
-             return triangulate_through(rig, l, r, method, nullptr);
-           }, py::arg("left"), py::arg("right"), py::arg("method") = "optimal",
-           "pixels (N, 2) in each eye to FLANGE points (N, 3); NaN rows where a point cannot be placed")
-      .def("triangulate_point", [](const StereoRig& rig, const Array& l, const Array& r, const std::string& method,
-                                   double sigma_px) {
-             StereoOptions o;
-             o.pixel_sigma_px = sigma_px;
-             const auto lp = columns_of<2>(l, "left pixel"), rp = columns_of<2>(r, "right pixel");
-             if (lp.cols() != 1 || rp.cols() != 1) throw InvalidArgument("triangulate_point takes one pixel per eye");
-             const StereoPoint s = rig.triangulate(parse_stereo_method(method), lp.col(0), rp.col(0), o);
-             py::dict d;
-             d["point"] = Eigen::Vector3d(s.point.vector());
-             d["covariance_mm2"] = s.covariance_mm2;
-             d["ray_gap_mm"] = s.ray_gap_mm;
-             d["reprojection_rms_px"] = s.reprojection_rms_px;
-             d["status"] = s.status;
-             return d;
-           }, py::arg("left"), py::arg("right"), py::arg("method") = "optimal", py::arg("pixel_sigma_px") = 1.0,
-           "one point with its residuals and first-order covariance (FLANGE, mm)");
+      .def(
+          "triangulate",
+          [](const StereoRig& rig, const Array& l, const Array& r, const std::string& method) {
+            return triangulate_through(rig, l, r, method, nullptr);
+          },
+          py::arg("left"), py::arg("right"), py::arg("method") = "optimal",
+          "pixels (N, 2) in each eye to FLANGE points (N, 3); NaN rows where a point cannot be placed")
+      .def(
+          "triangulate_point",
+          [](const StereoRig& rig, const Array& l, const Array& r, const std::string& method, double sigma_px) {
+            StereoOptions o;
+            o.pixel_sigma_px = sigma_px;
+            const auto lp = columns_of<2>(l, "left pixel"), rp = columns_of<2>(r, "right pixel");
+            if (lp.cols() != 1 || rp.cols() != 1) throw InvalidArgument("triangulate_point takes one pixel per eye");
+            const StereoPoint s = rig.triangulate(parse_stereo_method(method), lp.col(0), rp.col(0), o);
+            py::dict d;
+            d["point"] = Eigen::Vector3d(s.point.vector());
+            d["covariance_mm2"] = s.covariance_mm2;
+            d["ray_gap_mm"] = s.ray_gap_mm;
+            d["reprojection_rms_px"] = s.reprojection_rms_px;
+            d["status"] = s.status;
+            return d;
+          },
+          py::arg("left"), py::arg("right"), py::arg("method") = "optimal", py::arg("pixel_sigma_px") = 1.0,
+          "one point with its residuals and first-order covariance (FLANGE, mm)");
 
-  m.def("fixation_jacobian", [](const Array& p, const HeadGeometry& g) {
-          return fixation_jacobian(g, Point<Flange>(vector3(p, "the point")));
-        }, py::arg("point_flange_mm"), py::arg("geometry") = HeadGeometry(),
-        "d(alt, az_left, az_right)/d(point in FLANGE): 3 x 3, rad per mm");
-  m.def("gaze_jacobian", [](const py::object& flange_in_lab, const Array& target_lab, const HeadGeometry& g) {
-          return gaze_jacobian(g, typed_pose<Lab, Flange>(flange_in_lab, "flange_in_lab"),
-                               Point<Lab>(vector3(target_lab, "the target")));
-        }, py::arg("flange_in_lab"), py::arg("target_lab_mm"), py::arg("geometry") = HeadGeometry(),
-        "head rates (rad/s) = G [v; w] that hold a LAB point while FLANGE (a Pose(LAB <- FLANGE) or 4 x 4) moves "
-        "with twist (v mm/s, w rad/s in LAB): 3 x 6");
-  m.def("image_jacobian", [](const std::string& eye, const std::pair<double, double>& angles,
-                             const py::object& flange_in_lab, const Array& target_lab, const Intrinsics& camera,
-                             const HeadGeometry& g) {
-          const ImageJacobian j = image_jacobian(g, camera, eye_of(eye), {angles.first, angles.second},
-                                                 typed_pose<Lab, Flange>(flange_in_lab, "flange_in_lab"),
-                                                 Point<Lab>(vector3(target_lab, "the target")));
-          return py::make_tuple(Eigen::MatrixXd(j.flange_twist), Eigen::MatrixXd(j.eye_rates));
-        }, py::arg("eye"), py::arg("angles_rad"), py::arg("flange_in_lab"), py::arg("target_lab_mm"),
-        py::arg("camera") = Intrinsics(), py::arg("geometry") = HeadGeometry(),
-        "(J_twist 2 x 6, J_eye 2 x 2): a LAB point's pixel velocity in one eye at (alt, az) radians is "
-        "J_twist [v; w] + J_eye [d alt; d az] px/s (v mm/s, w and the eye rates rad/s)");
+  m.def(
+      "fixation_jacobian",
+      [](const Array& p, const HeadGeometry& g) {
+        return fixation_jacobian(g, Point<Flange>(vector3(p, "the point")));
+      },
+      py::arg("point_flange_mm"), py::arg("geometry") = HeadGeometry(),
+      "d(alt, az_left, az_right)/d(point in FLANGE): 3 x 3, rad per mm");
+  m.def(
+      "gaze_jacobian",
+      [](const py::object& flange_in_lab, const Array& target_lab, const HeadGeometry& g) {
+        return gaze_jacobian(g, typed_pose<Lab, Flange>(flange_in_lab, "flange_in_lab"),
+                             Point<Lab>(vector3(target_lab, "the target")));
+      },
+      py::arg("flange_in_lab"), py::arg("target_lab_mm"), py::arg("geometry") = HeadGeometry(),
+      "head rates (rad/s) = G [v; w] that hold a LAB point while FLANGE (a Pose(LAB <- FLANGE) or 4 x 4) moves "
+      "with twist (v mm/s, w rad/s in LAB): 3 x 6");
+  m.def(
+      "image_jacobian",
+      [](const std::string& eye, const std::pair<double, double>& angles, const py::object& flange_in_lab,
+         const Array& target_lab, const Intrinsics& camera, const HeadGeometry& g) {
+        const ImageJacobian j = image_jacobian(g, camera, eye_of(eye), {angles.first, angles.second},
+                                               typed_pose<Lab, Flange>(flange_in_lab, "flange_in_lab"),
+                                               Point<Lab>(vector3(target_lab, "the target")));
+        return py::make_tuple(Eigen::MatrixXd(j.flange_twist), Eigen::MatrixXd(j.eye_rates));
+      },
+      py::arg("eye"), py::arg("angles_rad"), py::arg("flange_in_lab"), py::arg("target_lab_mm"),
+      py::arg("camera") = Intrinsics(), py::arg("geometry") = HeadGeometry(),
+      "(J_twist 2 x 6, J_eye 2 x 2): a LAB point's pixel velocity in one eye at (alt, az) radians is "
+      "J_twist [v; w] + J_eye [d alt; d az] px/s (v mm/s, w and the eye rates rad/s)");
 }
 
 }  // namespace headkit::python

@@ -1,9 +1,10 @@
+// SPDX-License-Identifier: MIT
 // `import headkit`: the host library for Python vision programs. Every angle is in radians,
 // the device session's too (README.md, "Python"); degrees only where a name says so.
-#include "numpy_views.hpp"
 #include "headkit/device/head_client.hpp"
-#include "headkit/shared/version.hpp"
 #include "headkit/device/session.hpp"
+#include "headkit/shared/version.hpp"
+#include "numpy_views.hpp"
 
 namespace py = pybind11;
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Python's Pose: a rigid transform that carries its two frames' names, checked at run time
 // where C++ checks them at compile time (Pose<To, From> in headkit/pose.hpp). Composing
 // Pose(A <- B) with Pose(C <- D) needs B == C; a function that takes a pose of given
@@ -32,6 +33,5 @@ template <class To, class From>
 Pose<To, From> typed_pose(const py::object& pose_or_matrix, const char* what) {
   return Pose<To, From>(transform_of(pose_or_matrix, To::name, From::name, what));
 }
-
 
 }  // namespace headkit::python

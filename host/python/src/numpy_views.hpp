@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the binding files share. NumPy batches as Eigen views, without copying: an (N, 3) C-ordered array of float64 is
 // exactly the memory of a column-major 3 x N matrix, so points go through the library's
 // batch kernels in place.

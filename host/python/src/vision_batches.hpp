@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Batches through the library's kernels, shared by the free functions and RobotConfig.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/device/clock_sync.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/device/device_text.hpp"
 
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/device/frame_dump.hpp"
 
 #include <cstdio>
@@ -51,7 +52,9 @@ std::optional<std::string> FrameDump::push(uint8_t byte) {
     const DecodeError e = decode_payload(decoder_.payload(), decoder_.payload_size(), m);
     FieldPrinter p;
     M::fields(m, p);
-    const char* verdict = e == DecodeError::none ? "" : e == DecodeError::wrong_length ? " (WRONG LENGTH)" : " (OUT OF RANGE)";
+    const char* verdict = e == DecodeError::none           ? ""
+                          : e == DecodeError::wrong_length ? " (WRONG LENGTH)"
+                                                           : " (OUT OF RANGE)";
     body = std::string(M::kName) + verdict + p.out;
   });
   if (!known) {
@@ -66,7 +69,8 @@ std::optional<std::string> FrameDump::push(uint8_t byte) {
 std::string FrameDump::summary() const {
   const FrameCounters& k = decoder_.counters();
   char s[200];
-  std::snprintf(s, sizeof s, "frames %u  rejected: crc %u, stuffing %u, too long %u, too short %u, version %u; bytes dropped %u",
+  std::snprintf(s, sizeof s,
+                "frames %u  rejected: crc %u, stuffing %u, too long %u, too short %u, version %u; bytes dropped %u",
                 k.frames, k.bad_crc, k.bad_stuffing, k.too_long, k.too_short, k.bad_version, k.bytes_dropped);
   return s;
 }

@@ -1,9 +1,10 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/device/gaze_hold.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "headkit/aiming.hpp"
@@ -80,8 +81,8 @@ GazeHoldRun hold_gaze_run(HeadClient& head, const HeadGeometry& geometry, const 
     if (governor.at_floor()) refused_at_floor += refused - refused_seen;
     const double round_trip_excess_ms = head.session().take_round_trip_excess_ms();
     if (round_trip_excess_ms > worst_round_trip_excess_ms) worst_round_trip_excess_ms = round_trip_excess_ms;
-    const double rate_hz =
-        governor.update(now_us * 1e-6, head.take_telemetry_lateness_ms(), refused - refused_seen, round_trip_excess_ms);
+    const double rate_hz = governor.update(now_us * 1e-6, head.take_telemetry_lateness_ms(), refused - refused_seen,
+                                           round_trip_excess_ms);
     refused_seen = refused;
     const FlangeState flange = motion(t_s);
     const HeadAngles angles = fixate(geometry, flange.pose.inverse() * target);
@@ -137,8 +138,8 @@ GazeError gaze_error(const std::vector<TelemetrySample>& samples, const HeadGeom
   for (const TelemetrySample& s : samples) {
     const double t_s = (s.host_time_us - start_host_us) * 1e-6;
     if (t_s < 0 || t_s > duration_s) continue;
-    const EyeOffsets off =
-        off_centre_px(geometry, camera, motion(t_s).pose, radians_of(positions_of(s.telemetry)), target);
+    const EyeOffsets off = off_centre_px(geometry, camera, motion(t_s).pose, radians_of(positions_of(s.telemetry)),
+                                         target);
     e.time_s.push_back(t_s);
     e.left_px.push_back(off.left_px);
     e.right_px.push_back(off.right_px);

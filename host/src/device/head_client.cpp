@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/device/head_client.hpp"
 
 #include "headkit/device/device_text.hpp"
@@ -258,8 +259,9 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
     if (!holding) continue;
     if (held_since_us < 0) held_since_us = s.received_host_us;
     if (s.received_host_us - held_since_us >= 20000.0) {  // held inside for 20 ms: settled
-      const double settle_us =
-          (start_us < 0 || last_outside_us < 0) ? 0.0 : last_outside_us + 0.5 * telemetry_period_us_ - start_us;
+      const double settle_us = (start_us < 0 || last_outside_us < 0)
+                                   ? 0.0
+                                   : last_outside_us + 0.5 * telemetry_period_us_ - start_us;
       return {status_of(s), std::max(0.0, settle_us) / 1000.0};
     }
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/device/late_target_watch.hpp"
 
 namespace headkit::device {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/device/session.hpp"
 
 #include <cmath>
@@ -95,7 +96,8 @@ void Session::stop() {
 
 void Session::refuse_on_io_thread(const char* what) const {
   if (std::this_thread::get_id() != io_id_.load()) return;
-  throw Error(std::string(what) + " was called from the telemetry handler, on the session's I/O thread: it would "
+  throw Error(std::string(what) +
+              " was called from the telemetry handler, on the session's I/O thread: it would "
               "wait for an answer only that thread can read. Call it from another thread (the handler may call "
               "what does not wait on the head: mcu_time_at(), fault_tally(), send_setpoint(), ...)");
 }
@@ -166,7 +168,8 @@ void Session::handshake() {
 }
 
 void Session::enable(uint8_t axis_mask) {
-  if (!schema_matches()) throw CommandRefused("refusing to enable motors: " + schema_differences_, NakReason::schema_mismatch);
+  if (!schema_matches())
+    throw CommandRefused("refusing to enable motors: " + schema_differences_, NakReason::schema_mismatch);
   Enable e;
   e.axis_mask = axis_mask;
   command(e);
@@ -216,15 +219,16 @@ void Session::run_command(uint8_t id, const char* name, const uint8_t* payload, 
   p = Pending{};
   // Send it now rather than when the I/O thread next wakes.
   if (!service_sender()) throw_lost();
-  const bool answered = changed_.wait_until(lock, deadline, [&] { return lost_ || pending_[static_cast<uint16_t>(seq)].done; });
+  const bool answered = changed_.wait_until(lock, deadline,
+                                            [&] { return lost_ || pending_[static_cast<uint16_t>(seq)].done; });
   const Pending result = pending_[static_cast<uint16_t>(seq)];
   pending_.erase(static_cast<uint16_t>(seq));
   if (!answered) {
     std::string why = std::string(name) + ": no answer from " + transport_->name() + " in " +
                       std::to_string(options_.command_timeout.count()) + " ms";
     if (foreign_version_ >= 0) {
-      why += " (it sends frames of protocol version " + std::to_string(foreign_version_) + "; this host speaks version " +
-             std::to_string(kProtocolVersion) + ")";
+      why += " (it sends frames of protocol version " + std::to_string(foreign_version_) +
+             "; this host speaks version " + std::to_string(kProtocolVersion) + ")";
     }
     throw DeviceTimeout(why);
   }
@@ -440,8 +444,7 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
       }
       return;
     }
-    default:
-      return;  // debug text: not consumed here yet
+    default: return;  // debug text: not consumed here yet
   }
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "headkit/device/stream_rate_governor.hpp"
 
 #include <algorithm>
@@ -34,7 +35,8 @@ StreamRateGovernor::StreamRateGovernor(const StreamRateOptions& o)
 double StreamRateGovernor::update(double now_s, double lateness_ms, uint32_t refused_late,
                                   double round_trip_excess_ms) {
   if (!std::isfinite(now_s) || now_s < last_s_) {
-    throw InvalidArgument("StreamRateGovernor::update: time " + std::to_string(now_s) + " s is not finite or runs back");
+    throw InvalidArgument("StreamRateGovernor::update: time " + std::to_string(now_s) +
+                          " s is not finite or runs back");
   }
   if (std::isinf(lateness_ms) || std::isinf(round_trip_excess_ms)) {
     throw InvalidArgument("StreamRateGovernor::update: a lateness is infinite");
@@ -47,10 +49,9 @@ double StreamRateGovernor::update(double now_s, double lateness_ms, uint32_t ref
   // The later of the two directions: telemetry over its floor, commands over theirs.
   const double telemetry_excess_ms = heard_telemetry ? lateness_ms - link_floor_ms_ : NAN;
   const bool heard = heard_telemetry || !std::isnan(round_trip_excess_ms);
-  const double excess_ms = std::isnan(telemetry_excess_ms) ? round_trip_excess_ms
-                           : std::isnan(round_trip_excess_ms)
-                               ? telemetry_excess_ms
-                               : std::max(telemetry_excess_ms, round_trip_excess_ms);
+  const double excess_ms = std::isnan(telemetry_excess_ms)    ? round_trip_excess_ms
+                           : std::isnan(round_trip_excess_ms) ? telemetry_excess_ms
+                                                              : std::max(telemetry_excess_ms, round_trip_excess_ms);
 
   if (refused_late > 0 || (heard && excess_ms > options_.late_ms)) {
     if (std::isnan(last_cut_s_) || now_s - last_cut_s_ >= options_.settle_s) {

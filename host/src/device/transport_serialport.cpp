@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libserialport transport and port enumeration, for real serial ports.
 #include <libserialport.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // POSIX termios transport, for pseudo-terminals and plain ttys.
 #include <fcntl.h>
 #include <poll.h>

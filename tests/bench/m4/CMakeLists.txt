@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Cortex-M4 cost images (qemu-an386): instructions per call under -icount, code size per
 # probe. Run by tools/m4-cost.sh.
 add_executable(headkit_m4_cost m4_cost.cpp probes.cpp)

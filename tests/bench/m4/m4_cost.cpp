@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Instructions per call of the fixed-point computations on the Cortex-M4 (mps2-an386 under
 // qemu-system-arm -icount shift=0, where SysTick ticks once per 40 instructions), beside
 // the same computations in single-precision float on the FPU. Each figure is the mean over
@@ -37,7 +38,8 @@ void make_inputs() {
     g_in.fz[i] = static_cast<float>(g_in.point[i].z.raw) / 65536.0f;
     g_in.falt[i] = static_cast<float>(g_in.angle[i].signed_steps()) * 1.4629180792671596e-9f;
     g_in.faz[i] = -g_in.falt[i] * 0.5f;
-    g_in.pixel[i] = {fx::Pixels::from_raw(rng.in_range(0, 511 * 65536)), fx::Pixels::from_raw(rng.in_range(0, 511 * 65536))};
+    g_in.pixel[i] = {fx::Pixels::from_raw(rng.in_range(0, 511 * 65536)),
+                     fx::Pixels::from_raw(rng.in_range(0, 511 * 65536))};
   }
 }
 
@@ -65,36 +67,51 @@ int main() {
   const uint64_t base = instructions_per_call([](int i) { g_sink = probe::baseline(g_in.y[i]); });
   print_cost("baseline_loop", base, 0);
   print_cost("sincos", instructions_per_call([](int i) { g_sink = probe::sincos(g_in.angle[i]).sin.raw; }), base);
-  print_cost("atan2", instructions_per_call([](int i) { g_sink = static_cast<int32_t>(probe::atan2(g_in.y[i], g_in.x[i]).bam); }), base);
-  print_cost("asin", instructions_per_call([](int i) { g_sink = static_cast<int32_t>(probe::asin(fx::Q30::from_raw(g_in.y[i] * 512)).bam); }), base);
-  print_cost("isqrt", instructions_per_call([](int i) { g_sink = static_cast<int32_t>(probe::isqrt(uint64_t(uint32_t(g_in.x[i])) << 24)); }), base);
-  print_cost("reciprocal", instructions_per_call([](int i) { g_sink = probe::reciprocal_like(g_in.point[i].z).raw; }), base);
+  print_cost("atan2", instructions_per_call([](int i) {
+               g_sink = static_cast<int32_t>(probe::atan2(g_in.y[i], g_in.x[i]).bam);
+             }),
+             base);
+  print_cost("asin", instructions_per_call([](int i) {
+               g_sink = static_cast<int32_t>(probe::asin(fx::Q30::from_raw(g_in.y[i] * 512)).bam);
+             }),
+             base);
+  print_cost("isqrt", instructions_per_call([](int i) {
+               g_sink = static_cast<int32_t>(probe::isqrt(uint64_t(uint32_t(g_in.x[i])) << 24));
+             }),
+             base);
+  print_cost("reciprocal", instructions_per_call([](int i) { g_sink = probe::reciprocal_like(g_in.point[i].z).raw; }),
+             base);
   print_cost("fixate_fixed", instructions_per_call([](int i) {
-           fx::HeadAngles a{};
-           probe::fixate(g_in.point[i], a);
-           g_sink = static_cast<int32_t>(a.alt.bam);
-         }), base);
+               fx::HeadAngles a{};
+               probe::fixate(g_in.point[i], a);
+               g_sink = static_cast<int32_t>(a.alt.bam);
+             }),
+             base);
   print_cost("fixate_float", instructions_per_call([](int i) {
-           probe::FloatAngles a{};
-           probe::fixate_float(g_in.fx_[i], g_in.fy[i], g_in.fz[i], a);
-           g_sink = static_cast<int32_t>(a.alt * 1e6f);
-         }), base);
+               probe::FloatAngles a{};
+               probe::fixate_float(g_in.fx_[i], g_in.fy[i], g_in.fz[i], a);
+               g_sink = static_cast<int32_t>(a.alt * 1e6f);
+             }),
+             base);
   print_cost("project_fixed", instructions_per_call([](int i) {
-           fx::Pixel px{};
-           probe::project(Eye::left, g_in.angle[i], -g_in.angle[(i + 1) & (kInputs - 1)], g_in.point[i], px);
-           g_sink = px.x.raw;
-         }), base);
+               fx::Pixel px{};
+               probe::project(Eye::left, g_in.angle[i], -g_in.angle[(i + 1) & (kInputs - 1)], g_in.point[i], px);
+               g_sink = px.x.raw;
+             }),
+             base);
   print_cost("project_float", instructions_per_call([](int i) {
-           float px = 0, py = 0;
-           probe::project_float(Eye::left, g_in.falt[i], -g_in.falt[(i + 1) & (kInputs - 1)], g_in.fx_[i], g_in.fy[i],
-                                g_in.fz[i], px, py);
-           g_sink = static_cast<int32_t>(px);
-         }), base);
+               float px = 0, py = 0;
+               probe::project_float(Eye::left, g_in.falt[i], -g_in.falt[(i + 1) & (kInputs - 1)], g_in.fx_[i],
+                                    g_in.fy[i], g_in.fz[i], px, py);
+               g_sink = static_cast<int32_t>(px);
+             }),
+             base);
   print_cost("centre_pixel_fixed", instructions_per_call([](int i) {
-           fx::Angle a, b;
-           probe::centre_pixel(g_in.angle[i], g_in.angle[(i + 3) & (kInputs - 1)], g_in.pixel[i], a, b);
-           g_sink = static_cast<int32_t>(a.bam);
-         }), base);
+               fx::Angle a, b;
+               probe::centre_pixel(g_in.angle[i], g_in.angle[(i + 3) & (kInputs - 1)], g_in.pixel[i], a, b);
+               g_sink = static_cast<int32_t>(a.bam);
+             }),
+             base);
   board::uart_write("cost done\r\n");
   return 0;
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "probes.hpp"
 
 #include <math.h>

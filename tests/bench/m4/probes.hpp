@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Out-of-line entry points for each measured computation, so its code size is one symbol
 // (arm-none-eabi-nm -S) and its cost one call. Fixed-point probes use shared/; float
 // probes are the same algorithms in single precision on the FPU, for comparison only.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The control tick's cost on the Cortex-M4, repeatably: the firmware core on a board
 // whose motors are the plant models, a scripted workload (saccades on all three axes,
 // then pursuit of a streamed target, telemetry at 1 kHz), and SysTick read around each
@@ -37,8 +38,8 @@ template <class M>
 void send(firmware::HeadController& core, const M& m, uint16_t sequence, uint8_t flags, uint32_t now_us) {
   static uint8_t payload[protocol::kMaxPayloadSize], wire[protocol::kMaxWireSize];
   const size_t n = protocol::encode_payload(m, payload);
-  const size_t w =
-      protocol::encode_frame({protocol::kProtocolVersion, M::kId, sequence, flags, now_us}, payload, n, wire, sizeof wire);
+  const size_t w = protocol::encode_frame({protocol::kProtocolVersion, M::kId, sequence, flags, now_us}, payload, n,
+                                          wire, sizeof wire);
   for (size_t i = 0; i < w; ++i) core.on_byte(wire[i]);
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A device program built through pkg-config alone: opens a HeadClient on the port given
 // (headkit-sim's pty), enables the head, makes a saccade and checks it arrived. It links
 // the device client and so libserialport, which a static libheadkit cannot carry itself.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A vision program's first steps with the installed package: fixate a LAB point from the
 // INIT location and triangulate it back. Exits 0 only if it comes back.
 #include <headkit/headkit.hpp>

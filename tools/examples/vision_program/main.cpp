@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A vision program against the head, as a user writes one: connect, fixate a LAB point,
 // track a point moving through the scene, triangulate it back. The robot is simulated at
 // VAL's INIT location; the images are simulated by projecting the point with the angles
@@ -65,8 +66,8 @@ int main(int argc, char** argv) {
       if (t_s > 1.0) break;
       const Point<Flange> p = robot.lab_in_flange() * point_at(t_s);
       const Eigen::Vector3d rates = fixation_jacobian(geometry, p) * velocity_in_flange;
-      head->track(degrees_of(fixate(geometry, p)),
-                  {rad_to_deg(rates(0)), rad_to_deg(rates(1)), rad_to_deg(rates(2))}, t0_us + t_s * 1e6);
+      head->track(degrees_of(fixate(geometry, p)), {rad_to_deg(rates(0)), rad_to_deg(rates(1)), rad_to_deg(rates(2))},
+                  t0_us + t_s * 1e6);
       std::this_thread::sleep_until(next);
     }
     double worst_track_px = 0;
@@ -78,8 +79,8 @@ int main(int argc, char** argv) {
       worst_track_px = std::max({worst_track_px, l, r});
       ++frames;
     }
-    std::printf("tracked a point at 300 mm/s for 1 s: worst %.3f px from the centres over %d frames\n",
-                worst_track_px, frames);
+    std::printf("tracked a point at 300 mm/s for 1 s: worst %.3f px from the centres over %d frames\n", worst_track_px,
+                frames);
 
     // 3. Triangulate the point where the tracking left it, from its two pixels.
     const Point<Lab> last = point_at(1.0);
@@ -89,7 +90,8 @@ int main(int argc, char** argv) {
     const Pixel left = project(camera, robot.flange_in_lab() * cam_pos<Eye::left>(geometry, now), last);
     const Pixel right = project(camera, robot.flange_in_lab() * cam_pos<Eye::right>(geometry, now), last);
     const StereoRig rig(geometry, now, camera, camera);
-    const Triangulated<Lab> s = expressed_in(robot.flange_in_lab(), rig.triangulate(StereoMethod::optimal, left, right));
+    const Triangulated<Lab> s = expressed_in(robot.flange_in_lab(),
+                                             rig.triangulate(StereoMethod::optimal, left, right));
     const double error_mm = (s.point - last).norm();
     std::printf("triangulated (%.1f, %.1f, %.1f) mm: %.2e mm from the point\n", s.point.x(), s.point.y(), s.point.z(),
                 error_mm);

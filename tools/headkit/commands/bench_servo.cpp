@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bench servo [--qemu]: saccades, pursuit and the control tick's cost, on a simulated head
 // this command starts itself (servo_bench.hpp measures; this prints).
 #include <optional>
@@ -62,11 +63,12 @@ Json to_json(const BenchServoResult& r) {
                               {"max_error_deg", p.max_error_deg}});
   }
   if (r.tick) {
-    doc["tick"] = {{"instructions", r.tick->mean_ns}, {"max_instructions", r.tick->max_ns},
-                   {"cpu_share_168mhz_10khz", r.tick->share_of_168mhz_at_10khz}, {"measured_on", r.tick->measured_on}};
+    doc["tick"] = {{"instructions", r.tick->mean_ns},
+                   {"max_instructions", r.tick->max_ns},
+                   {"cpu_share_168mhz_10khz", r.tick->share_of_168mhz_at_10khz},
+                   {"measured_on", r.tick->measured_on}};
   } else {
-    doc["tick"] = {{"instructions", nullptr}, {"cpu_share_168mhz_10khz", nullptr},
-                   {"measured_on", kTickNotMeasured}};
+    doc["tick"] = {{"instructions", nullptr}, {"cpu_share_168mhz_10khz", nullptr}, {"measured_on", kTickNotMeasured}};
   }
   return doc;
 }
@@ -75,9 +77,9 @@ std::string to_text(const BenchServoResult& r) {
   std::ostringstream text;
   text << "on " << r.device << "\nsaccades (settle to 0.05 deg):\n";
   for (const auto& s : r.saccades) {
-    text << "  " << s.axis << " " << number(s.amplitude_deg) << " deg: settle " << fixed(s.settle_ms, 1) << " ms (bound "
-         << fixed(s.time_optimal_ms, 1) << " ms, x" << fixed(s.settle_ms / s.time_optimal_ms, 2) << "), overshoot "
-         << fixed(s.overshoot_deg, 4) << " deg\n";
+    text << "  " << s.axis << " " << number(s.amplitude_deg) << " deg: settle " << fixed(s.settle_ms, 1)
+         << " ms (bound " << fixed(s.time_optimal_ms, 1) << " ms, x" << fixed(s.settle_ms / s.time_optimal_ms, 2)
+         << "), overshoot " << fixed(s.overshoot_deg, 4) << " deg\n";
   }
   text << "pursuit:\n";
   for (const auto& p : r.pursuit) {

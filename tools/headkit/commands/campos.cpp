@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // campos left|right ALT AZ: one eye's CamPos in FLANGE (4x4) from its two angles.
 #include "commands/commands.hpp"
 #include "options.hpp"
@@ -12,8 +13,8 @@ struct CamposOptions {
 };
 
 MatrixResult run(const CamposOptions& o) {
-  const RigidTransform t =
-      cam_pos_transform(HeadGeometry{}, eye_named(o.eye), deg_to_rad(o.alt_deg), deg_to_rad(o.az_deg));
+  const RigidTransform t = cam_pos_transform(HeadGeometry{}, eye_named(o.eye), deg_to_rad(o.alt_deg),
+                                             deg_to_rad(o.az_deg));
   return {"CamPos (" + o.eye + ") in FLANGE:", t.matrix()};
 }
 

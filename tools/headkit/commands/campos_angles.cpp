@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // campos-angles left|right m00 ... m33: the (alt, az) that produce a CamPos of that eye.
 #include "commands/commands.hpp"
 #include "options.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Every subcommand registers itself on the app: one file each in this folder. main.cpp
 // calls add_commands().
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // demo: the kinematics alone (no head). From the INIT location, fixate LAB points, project
 // them into both eyes, triangulate them back with each method, and print a table.
 #include <sstream>
@@ -10,8 +11,7 @@ namespace headkit::cli {
 namespace {
 
 // LAB points in front of the head at INIT (the cameras look down LAB +Y), 0.5 m to 4 m.
-const Eigen::Vector3d kDemoTargets_mm[] = {
-    {650, 700, 760}, {800, 1700, 800}, {400, 2500, 1000}, {900, 4000, 1200}};
+const Eigen::Vector3d kDemoTargets_mm[] = {{650, 700, 760}, {800, 1700, 800}, {400, 2500, 1000}, {900, 4000, 1200}};
 
 constexpr StereoMethod kMethods[] = {StereoMethod::pseudoinverse, StereoMethod::midpoint, StereoMethod::optimal};
 
@@ -37,10 +37,14 @@ DemoResult run() {
   for (const Eigen::Vector3d& lab : kDemoTargets_mm) {
     const Point<Lab> target(lab);
     robot.move_head(fixate(robot.head().geometry(), robot.lab_in_flange() * target));
-    DemoRow row{lab, robot.head().angles(), project(camera, robot.camera_in_lab<Eye::left>(), target),
-                project(camera, robot.camera_in_lab<Eye::right>(), target), {}};
+    DemoRow row{lab,
+                robot.head().angles(),
+                project(camera, robot.camera_in_lab<Eye::left>(), target),
+                project(camera, robot.camera_in_lab<Eye::right>(), target),
+                {}};
     const StereoRig rig = robot.head().stereo_rig();
-    for (StereoMethod m : kMethods) row.stereo.push_back(expressed_in(robot.flange_in_lab(), rig.triangulate(m, row.left, row.right)));
+    for (StereoMethod m : kMethods)
+      row.stereo.push_back(expressed_in(robot.flange_in_lab(), rig.triangulate(m, row.left, row.right)));
     r.rows.push_back(row);
   }
   return r;
@@ -53,8 +57,8 @@ Json to_json(const DemoResult& r) {
     for (std::size_t i = 0; i < row.stereo.size(); ++i) {
       const Triangulated<Lab>& s = row.stereo[i];
       methods[stereo_method_name(kMethods[i])] = {{"point", vector_json(Eigen::VectorXd(s.point.vector()))},
-                                                 {"error_mm", (s.point.vector() - row.target_lab_mm).norm()},
-                                                 {"depth_sd_mm", depth_sd_mm(s)}};
+                                                  {"error_mm", (s.point.vector() - row.target_lab_mm).norm()},
+                                                  {"depth_sd_mm", depth_sd_mm(s)}};
     }
     rows.push_back({{"target_lab_mm", vector_json(Eigen::VectorXd(row.target_lab_mm))},
                     {"alt", rad_to_deg(row.angles.alt_rad)},
@@ -82,8 +86,9 @@ std::string to_text(const DemoResult& r) {
       const Eigen::Vector3d& t = row.target_lab_mm;
       text << column(first ? "(" + fixed(t.x(), 0) + ", " + fixed(t.y(), 0) + ", " + fixed(t.z(), 0) + ")" : "", -20)
            << " "
-           << column(first ? fixed(rad_to_deg(row.angles.alt_rad), 3) + " / " + fixed(rad_to_deg(row.angles.az_left_rad), 3) +
-                                 " / " + fixed(rad_to_deg(row.angles.az_right_rad), 3)
+           << column(first ? fixed(rad_to_deg(row.angles.alt_rad), 3) + " / " +
+                                 fixed(rad_to_deg(row.angles.az_left_rad), 3) + " / " +
+                                 fixed(rad_to_deg(row.angles.az_right_rad), 3)
                            : "",
                      -28)
            << " " << column(first ? pixel_text(row.left) : "", -20) << " "

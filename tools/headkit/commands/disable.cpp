@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // disable [--axis ...]: bring the axes to rest, then release their motors.
 #include "commands/commands.hpp"
 #include "motor_command.hpp"

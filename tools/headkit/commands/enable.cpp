@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // enable [--axis ...]: switch the motors on (clears a fault or e-stop); the axes hold.
 #include "commands/commands.hpp"
 #include "motor_command.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fixate X Y Z: the head angles that put a point at both image centres. Two paths, said
 // in the help and the output ("mode"):
 // - computed (no --port / --sim / --qemu): the angles only; whether the head would take
@@ -80,8 +81,8 @@ MovedFixation move_head(const Context& ctx, const FixateOptions& o) {
 }
 
 Json angles_json(const HeadAngles& h) {
-  return Json{{"alt", rad_to_deg(h.alt_rad)}, {"az_left", rad_to_deg(h.az_left_rad)},
-              {"az_right", rad_to_deg(h.az_right_rad)}};
+  return Json{
+      {"alt", rad_to_deg(h.alt_rad)}, {"az_left", rad_to_deg(h.az_left_rad)}, {"az_right", rad_to_deg(h.az_right_rad)}};
 }
 
 std::string angles_text(const HeadAngles& h, int decimals) {
@@ -129,9 +130,8 @@ Json to_json(const MovedFixation& r) {
 }
 
 std::string to_text(const MovedFixation& r) {
-  return "moved " + r.device + " to " + axis_angles_text(r.target_deg) + "\n" + move_text(r.move) +
-         "; the point is " + fixed(r.left_px, 3) + " px (left) and " + fixed(r.right_px, 3) +
-         " px (right) from the centres\n";
+  return "moved " + r.device + " to " + axis_angles_text(r.target_deg) + "\n" + move_text(r.move) + "; the point is " +
+         fixed(r.left_px, 3) + " px (left) and " + fixed(r.right_px, 3) + " px (right) from the centres\n";
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // flange X Y Z O A T [--tool X Y Z O A T]: FLANGE in LAB (4x4) from a TOOL location, with
 // the TOOL transform in force (NULLTOOL unless --tool names another).
 #include "commands/commands.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `headkit flash`: writes the head controller image to the STM32F405 through an ST-LINK
 // with openocd (program, verify, reset), showing its stages as a progress bar; st-flash
 // when openocd is missing; a clear message when there is no probe or no tool.
@@ -24,15 +25,17 @@ bool on_path(const std::string& program) {
 std::string default_image() {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  const std::filesystem::path here = n > 0 ? std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path()
+  const std::filesystem::path here = n > 0 ? std::filesystem::path(std::string(buf, static_cast<std::size_t>(n)))
+                                                 .parent_path()
                                            : std::filesystem::current_path();
   return (here / "../../../arm-cortex-m4/boards/stm32f405/headkit_head_stm32f405.elf").lexically_normal().string();
 }
 
 void progress(const char* stage, int percent) {
   const int width = 30, filled = percent * width / 100;
-  std::cerr << "\r" << std::string(static_cast<std::size_t>(filled), '#') << std::string(static_cast<std::size_t>(width - filled), '.')
-            << " " << percent << "% " << stage << "\033[K" << std::flush;
+  std::cerr << "\r" << std::string(static_cast<std::size_t>(filled), '#')
+            << std::string(static_cast<std::size_t>(width - filled), '.') << " " << percent << "% " << stage << "\033[K"
+            << std::flush;
 }
 
 struct FlashOptions {
@@ -72,8 +75,10 @@ FlashResult run(const FlashOptions& o) {
   while (std::fgets(buf, sizeof buf, pipe) != nullptr) {
     line = buf;
     log += line;
-    if (line.find("Programming Started") != std::string::npos || line.find("Erasing") != std::string::npos) progress("erasing and writing", 20);
-    if (line.find("Programming Finished") != std::string::npos || line.find("Flash written") != std::string::npos) progress("written", 70);
+    if (line.find("Programming Started") != std::string::npos || line.find("Erasing") != std::string::npos)
+      progress("erasing and writing", 20);
+    if (line.find("Programming Finished") != std::string::npos || line.find("Flash written") != std::string::npos)
+      progress("written", 70);
     if (line.find("Verify Started") != std::string::npos) progress("verifying", 80);
     if (line.find("Verified OK") != std::string::npos || line.find("Flash written and verified") != std::string::npos) {
       verified = true;
@@ -104,7 +109,8 @@ std::string to_text(const FlashResult& r) { return "flashed " + r.image + " with
 
 void add_flash_command(CLI::App& app, Context& ctx) {
   auto options = std::make_shared<FlashOptions>();
-  auto* cmd = app.add_subcommand("flash", "write the firmware to the STM32F405 head controller (ST-LINK: openocd, else st-flash), verify, reset");
+  auto* cmd = app.add_subcommand(
+      "flash", "write the firmware to the STM32F405 head controller (ST-LINK: openocd, else st-flash), verify, reset");
   cmd->add_option("IMAGE", options->image, "the .elf (default: the Cortex-M4 build's headkit_head_stm32f405.elf)");
   cmd->callback([&ctx, options] { ctx.print(run(*options)); });
 }

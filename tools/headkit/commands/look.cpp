@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // look PX PY --eye left|right: centre a pixel through the firmware's fixed-point
 // fixation, and wait for the head to settle there.
 #include "commands/commands.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // move ALT AZ_L AZ_R [--wait]: a saccade, checked against the head's soft limits and state
 // before anything is sent, and confirmed taken by the firmware.
 #include <chrono>
@@ -25,8 +26,8 @@ struct MoveCommandResult {
 MoveCommandResult run(const Context& ctx, const MoveOptions& o) {
   auto head = connect_head(ctx, 1000);
   enable_if_disabled(*head);
-  head->move_to(o.target_deg);     // refuses a faulted or e-stopped head
-  head->confirm_targets_taken();   // and a target the firmware refused
+  head->move_to(o.target_deg);    // refuses a faulted or e-stopped head
+  head->confirm_targets_taken();  // and a target the firmware refused
   if (!o.wait) return {o.target_deg, std::nullopt};
   return {o.target_deg, head->wait_settled(o.tolerance_deg, std::chrono::milliseconds(o.timeout_ms))};
 }
@@ -42,7 +43,8 @@ std::string to_text(const MoveCommandResult& r) { return r.settled ? move_text(*
 
 void add_move_command(CLI::App& app, Context& ctx) {
   auto options = std::make_shared<MoveOptions>();
-  auto* cmd = app.add_subcommand("move", "a saccade to ALT AZ_L AZ_R (deg); enables the head if it is off (needs --port)");
+  auto* cmd = app.add_subcommand("move",
+                                 "a saccade to ALT AZ_L AZ_R (deg); enables the head if it is off (needs --port)");
   cmd->add_option("ALT", options->target_deg[0], "altitude, deg")->required();
   cmd->add_option("AZ_L", options->target_deg[1], "left azimuth, deg")->required();
   cmd->add_option("AZ_R", options->target_deg[2], "right azimuth, deg")->required();

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ports: the serial ports libserialport sees, with USB VID/PID, manufacturer and serial.
 #include <cstdio>
 #include <sstream>
@@ -16,7 +17,9 @@ struct PortsResult {
 Json to_json(const PortsResult& r) {
   Json ports = Json::array();
   for (const auto& p : r.ports) {
-    Json j{{"name", p.name}, {"description", p.description}, {"manufacturer", p.manufacturer},
+    Json j{{"name", p.name},
+           {"description", p.description},
+           {"manufacturer", p.manufacturer},
            {"serial_number", p.serial_number}};
     j["usb_vid"] = p.usb_vid >= 0 ? Json(p.usb_vid) : Json(nullptr);
     j["usb_pid"] = p.usb_pid >= 0 ? Json(p.usb_pid) : Json(nullptr);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // project left|right ALT AZ X Y Z: the pixel (x_hat, y_hat) of a FLANGE point in one eye
 // at those angles; --fixed runs the firmware's fixed-point projection beside; --lab: the
 // point is in LAB, seen from the simulated arm (--loc, --tool; options.hpp).
@@ -55,7 +56,8 @@ std::string to_text(const ProjectResult& r) {
 void add_project_command(CLI::App& app, Context& ctx) {
   auto options = std::make_shared<ProjectOptions>();
   auto* cmd = app.add_subcommand("project", "pixel (x_hat, y_hat) of a FLANGE point in one eye at (ALT, AZ)");
-  cmd->add_flag("--fixed", options->fixed, "also run the firmware's fixed-point projection; print both and the difference");
+  cmd->add_flag("--fixed", options->fixed,
+                "also run the firmware's fixed-point projection; print both and the difference");
   add_eye_positional(cmd, options->eye);
   cmd->add_option("ALT", options->alt_deg, "deg")->required();
   cmd->add_option("AZ", options->az_deg, "deg")->required();

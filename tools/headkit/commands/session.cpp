@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // session: the README's main job (vision_session.hpp runs it; this prints it). On the
 // head given by --port / --sim / --qemu, or, with none, on the embedded default: the QEMU
 // image when qemu-system-arm is here, else the native simulator.
@@ -33,7 +34,9 @@ struct SessionResult {
   SwayExtent sway;
 };
 
-ValLocation flange_location(const Pose<Lab, Flange>& flange) { return location_of(Pose<Lab, Tool>(flange.transform())); }
+ValLocation flange_location(const Pose<Lab, Flange>& flange) {
+  return location_of(Pose<Lab, Tool>(flange.transform()));
+}
 
 SwayExtent sway_extent(const VisionSessionOptions& o) {
   SwayExtent e{flange_location(o.sway.at(0).pose), flange_location(o.sway.at(o.sway_seconds).pose),
@@ -73,23 +76,26 @@ Json fixation_json(const FixationFigure& f) {
 
 Json hold_json(const GazeHoldFigure& h) {
   if (!h.measured()) {
-    return {{"feed_forward", h.feed_forward}, {"measured", false}, {"not_measured_because", h.not_measured},
+    return {{"feed_forward", h.feed_forward},
+            {"measured", false},
+            {"not_measured_because", h.not_measured},
             {"late_refused", h.late_refused}};
   }
-  return {{"feed_forward", h.feed_forward},
-          {"measured", true},
-          {"worst_px", {{"left", h.worst_left_px}, {"right", h.worst_right_px}}},
-          {"rms_px", {{"left", h.rms_left_px}, {"right", h.rms_right_px}}},
-          {"frames", h.frames},
-          {"telemetry_latency_ms", {{"median", h.telemetry_latency_median_ms}, {"worst", h.telemetry_latency_worst_ms}}},
-          {"stream_rate_hz",
-           {{"asked", h.stream_rate.asked_hz},
-            {"min", h.stream_rate.min_hz},
-            {"median", h.stream_rate.median_hz},
-            {"final", h.stream_rate.final_hz},
-            {"cuts", h.stream_rate.cuts},
-            {"reduced", h.stream_rate.reduced}}},
-          {"late_refused", h.late_refused}};
+  return {
+      {"feed_forward", h.feed_forward},
+      {"measured", true},
+      {"worst_px", {{"left", h.worst_left_px}, {"right", h.worst_right_px}}},
+      {"rms_px", {{"left", h.rms_left_px}, {"right", h.rms_right_px}}},
+      {"frames", h.frames},
+      {"telemetry_latency_ms", {{"median", h.telemetry_latency_median_ms}, {"worst", h.telemetry_latency_worst_ms}}},
+      {"stream_rate_hz",
+       {{"asked", h.stream_rate.asked_hz},
+        {"min", h.stream_rate.min_hz},
+        {"median", h.stream_rate.median_hz},
+        {"final", h.stream_rate.final_hz},
+        {"cuts", h.stream_rate.cuts},
+        {"reduced", h.stream_rate.reduced}}},
+      {"late_refused", h.late_refused}};
 }
 
 Json to_json(const SessionResult& s) {
@@ -144,26 +150,28 @@ std::string to_text(const SessionResult& s) {
        << ") while FLANGE sways for " << fixed(s.options.sway_seconds, 1) << " s (peaks "
        << fixed(r.peak_flange_speed_mm_s, 0) << " mm/s, " << fixed(r.peak_flange_rate_dps, 0) << " deg/s),\n"
        << "   from FLANGE at " << location_text(s.sway.start) << " to " << location_text(s.sway.end) << ",\n"
-       << "   its origin within x " << fixed(s.sway.min_lab_mm.x(), 1) << ".." << fixed(s.sway.max_lab_mm.x(), 1) << ", y "
-       << fixed(s.sway.min_lab_mm.y(), 1) << ".." << fixed(s.sway.max_lab_mm.y(), 1) << ", z "
+       << "   its origin within x " << fixed(s.sway.min_lab_mm.x(), 1) << ".." << fixed(s.sway.max_lab_mm.x(), 1)
+       << ", y " << fixed(s.sway.min_lab_mm.y(), 1) << ".." << fixed(s.sway.max_lab_mm.y(), 1) << ", z "
        << fixed(s.sway.min_lab_mm.z(), 1) << ".." << fixed(s.sway.max_lab_mm.z(), 1) << " mm (LAB);\n"
        << "   targets streamed at " << fixed(s.options.stream_hz, 0) << " Hz:\n";
   for (const auto& h : r.holds) {
     if (!h.measured()) {
-      text << "  " << column(h.feed_forward ? "with gaze-Jacobian feed-forward:" : "positions only (no feed-forward):", -34)
+      text << "  "
+           << column(h.feed_forward ? "with gaze-Jacobian feed-forward:" : "positions only (no feed-forward):", -34)
            << " not measured: " << h.not_measured << "\n";
       continue;
     }
-    text << "  " << column(h.feed_forward ? "with gaze-Jacobian feed-forward:" : "positions only (no feed-forward):", -34)
+    text << "  "
+         << column(h.feed_forward ? "with gaze-Jacobian feed-forward:" : "positions only (no feed-forward):", -34)
          << " worst " << column(fixed(h.worst_left_px, 2), 6) << " px (left) " << column(fixed(h.worst_right_px, 2), 6)
          << " px (right), RMS " << column(fixed(h.rms_left_px, 2), 6) << " / " << column(fixed(h.rms_right_px, 2), 6)
-         << " px, " << h.frames << " frames (telemetry " << fixed(h.telemetry_latency_median_ms, 1) << " ms late, worst "
-         << fixed(h.telemetry_latency_worst_ms, 1) << ")\n";
+         << " px, " << h.frames << " frames (telemetry " << fixed(h.telemetry_latency_median_ms, 1)
+         << " ms late, worst " << fixed(h.telemetry_latency_worst_ms, 1) << ")\n";
     if (h.stream_rate.reduced) {
-      text << "    taken at a reduced rate: the link fell behind, targets went out at " << fixed(h.stream_rate.min_hz, 0)
-           << "-" << fixed(h.stream_rate.asked_hz, 0) << " Hz (median " << fixed(h.stream_rate.median_hz, 0) << ", "
-           << h.late_refused << " refused as late), so this is not the " << fixed(h.stream_rate.asked_hz, 0)
-           << " Hz figure\n";
+      text << "    taken at a reduced rate: the link fell behind, targets went out at "
+           << fixed(h.stream_rate.min_hz, 0) << "-" << fixed(h.stream_rate.asked_hz, 0) << " Hz (median "
+           << fixed(h.stream_rate.median_hz, 0) << ", " << h.late_refused << " refused as late), so this is not the "
+           << fixed(h.stream_rate.asked_hz, 0) << " Hz figure\n";
     }
   }
   text << "\n3. the held point triangulated after the sway:\n" << fixation_line(r.after_hold);
@@ -175,8 +183,9 @@ std::string to_text(const SessionResult& s) {
 void add_session_command(CLI::App& app, Context& ctx) {
   auto options = std::make_shared<VisionSessionOptions>();
   auto* cmd = app.add_subcommand(
-      "session", "the main job: fixate LAB points, hold a point while the arm sways, triangulate; on the simulated "
-                 "head (QEMU image, else headkit-sim) unless --port / --sim / --qemu says otherwise");
+      "session",
+      "the main job: fixate LAB points, hold a point while the arm sways, triangulate; on the simulated "
+      "head (QEMU image, else headkit-sim) unless --port / --sim / --qemu says otherwise");
   cmd->add_option("--sway-seconds", options->sway_seconds, "how long the arm sways (whole cycles of 1 s)")
       ->check(CLI::Range(0.5, 30.0));
   cmd->add_option("--stream-hz", options->stream_hz, "pursuit targets per second while the arm sways")

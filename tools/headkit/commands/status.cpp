@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // status: the head's firmware, board, protocol, axes and faults.
 #include "commands/commands.hpp"
 #include "head_link.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // stereo ALT AZ_L AZ_R XL YL XR YR: a FLANGE point triangulated from its pixels in both
 // eyes at those angles, with the residuals and its first-order covariance for --sigma px
 // of pixel noise; --lab adds it in LAB, from the simulated arm (--loc, --tool; options.hpp).
@@ -68,8 +69,8 @@ Json to_json(const StereoResult& r) {
 std::string to_text(const StereoResult& r) {
   std::ostringstream text;
   text << point_text("FLANGE", r.flange) << "  (" << stereo_method_name(r.method) << ")\n"
-       << "ray gap " << fixed(r.flange.ray_gap_mm, 4) << " mm   reprojection rms " << fixed(r.flange.reprojection_rms_px, 4)
-       << " px\n"
+       << "ray gap " << fixed(r.flange.ray_gap_mm, 4) << " mm   reprojection rms "
+       << fixed(r.flange.reprojection_rms_px, 4) << " px\n"
        << "sd at " << number(r.sigma_px) << " px  " << sd_text(r.flange) << "\n";
   if (r.lab) text << point_text("LAB", *r.lab) << ", sd " << sd_text(*r.lab) << "\n";
   return text.str();
@@ -91,7 +92,8 @@ void add_stereo_command(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember({"pinv", "pseudoinverse", "midpoint", "optimal"}));
   cmd->add_option("--sigma", options->sigma_px, "pixel noise, px, for the covariance (default 1)")
       ->check(CLI::PositiveNumber);
-  options->placement.add_to(cmd, "also give the point in LAB, seen from the robot's location (--loc) and tool (--tool)");
+  options->placement.add_to(cmd,
+                            "also give the point in LAB, seen from the robot's location (--loc) and tool (--tool)");
   cmd->callback([&ctx, options] { ctx.print(run(*options)); });
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // stop: the e-stop, latched until `enable`.
 #include "commands/commands.hpp"
 #include "motor_command.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // telemetry [--rate HZ] [--seconds S] [--format text|csv|jsonl] [--output FILE]: the head's
 // telemetry as it comes, a frame a row (csv, jsonl) or a live one-line display (text),
 // and a count of frames and losses on stderr. With --seconds it keeps exactly the frames
@@ -47,7 +48,8 @@ struct TelemetrySummary {
 std::string csv_header() {
   std::string h = "host_time_us";
   for (const char* a : protocol::kAxisNames) {
-    h += std::string(",") + a + "_deg," + a + "_velocity_dps," + a + "_error_deg," + a + "_effort_percent," + a + "_state";
+    h += std::string(",") + a + "_deg," + a + "_velocity_dps," + a + "_error_deg," + a + "_effort_percent," + a +
+         "_state";
   }
   return h + ",faults,rx_errors\n";
 }
@@ -77,7 +79,9 @@ Json sample_json(const device::TelemetrySample& s) {
                     {"effort_percent", t.effort[a]},
                     {"state", protocol::axis_state_name(t.state[a])}});
   }
-  return without_negative_zero({{"host_time_us", s.host_time_us}, {"axes", axes}, {"faults", s.telemetry.faults},
+  return without_negative_zero({{"host_time_us", s.host_time_us},
+                                {"axes", axes},
+                                {"faults", s.telemetry.faults},
                                 {"rx_errors", s.telemetry.rx_errors}});
 }
 
@@ -108,7 +112,8 @@ class FrameWriter {
       if (format_ == "csv") out_ << csv_row(s);
       if (format_ == "jsonl") out_ << sample_json(s).dump() << "\n";
     }
-    if (format_ == "text" && last != nullptr) out_ << (live_ ? "\r\033[K" : "") << live_line(*last) << (live_ ? "" : "\n");
+    if (format_ == "text" && last != nullptr)
+      out_ << (live_ ? "\r\033[K" : "") << live_line(*last) << (live_ ? "" : "\n");
     out_ << std::flush;
     return kept;
   }

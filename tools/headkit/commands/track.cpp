@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // track [--pixels --eye left|right]: follow targets streamed on stdin, one a line (FLANGE
 // X Y Z in mm, or pixels PX PY to centre in one eye), as a vision program would; then
 // rest on the last and print how many were followed and where the axes came to rest.
@@ -7,10 +8,10 @@
 #include <sstream>
 
 #include "commands/commands.hpp"
-#include "headkit/device/late_target_watch.hpp"
-#include "headkit/device/stream_rate_governor.hpp"
 #include "head_link.hpp"
 #include "head_report.hpp"
+#include "headkit/device/late_target_watch.hpp"
+#include "headkit/device/stream_rate_governor.hpp"
 #include "options.hpp"
 
 namespace headkit::cli {
@@ -22,7 +23,7 @@ struct TrackOptions {
 };
 
 struct TrackResult {
-  int targets;               // lines read
+  int targets;                // lines read
   int sent = 0, skipped = 0;  // pursuit targets streamed, and held back to keep the link's pace
   device::StreamRateSummary rate;
   device::HeadStatus final;  // at rest on the last target
@@ -107,12 +108,8 @@ TrackResult run(const Context& ctx, const TrackOptions& o) {
 
 Json to_json(const TrackResult& r) {
   Json doc = Json{{"targets", r.targets}, {"final", Json::array()}};
-  doc["stream"] = {{"sent", r.sent},
-                   {"skipped", r.skipped},
-                   {"asked_hz", r.rate.asked_hz},
-                   {"min_hz", r.rate.min_hz},
-                   {"median_hz", r.rate.median_hz},
-                   {"final_hz", r.rate.final_hz},
+  doc["stream"] = {{"sent", r.sent},           {"skipped", r.skipped},          {"asked_hz", r.rate.asked_hz},
+                   {"min_hz", r.rate.min_hz},  {"median_hz", r.rate.median_hz}, {"final_hz", r.rate.final_hz},
                    {"reduced", r.rate.reduced}};
   for (const auto& a : r.final.axes) doc["final"].push_back({{"name", a.name}, {"position_deg", a.position_deg}});
   return doc;
@@ -134,8 +131,9 @@ std::string to_text(const TrackResult& r) {
 void add_track_command(CLI::App& app, Context& ctx) {
   auto options = std::make_shared<TrackOptions>();
   auto* cmd = app.add_subcommand(
-      "track", "follow targets streamed on stdin, one per line: FLANGE points X Y Z (mm), or with --pixels "
-               "PX PY in one eye; prints how many and where the axes came to rest");
+      "track",
+      "follow targets streamed on stdin, one per line: FLANGE points X Y Z (mm), or with --pixels "
+      "PX PY in one eye; prints how many and where the axes came to rest");
   cmd->add_flag("--pixels", options->pixels, "the lines are pixels (x_hat y_hat) to centre in --eye");
   add_eye_option(cmd, options->eye, "left | right (with --pixels)");
   cmd->callback([&ctx, options] { ctx.print(run(ctx, *options)); });

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The servo loop of one axis: position P -> velocity PI -> torque with model feed-forward,
 // then the torque turned into a bridge voltage that keeps the winding current within the
 // bridge's limit (V = R i + back-EMF), clamped to the supply. The integrator stops and
@@ -18,7 +19,7 @@ struct Reference {
 
 struct ControlOutput {
   float voltage_V;
-  float torque_Nm;    // what the loop asked for, after the current limit
+  float torque_Nm;  // what the loop asked for, after the current limit
   bool saturated;
 };
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One axis as the controller knows it: its drive model and gains (shared/drive_model.hpp),
 // its saccade and soft limits, and its encoder. SI units throughout (rad, s, N m, V, A);
 // float, for the Cortex-M4F's FPU.
@@ -22,7 +23,7 @@ struct AxisConfig {
   const char* name;
   AxisModel model;
   AxisGains gains;
-  MotionLimits motion;   // saccades
+  MotionLimits motion;  // saccades
   SoftLimits soft;
   fx::EncoderConfig encoder;
   float observer_bandwidth_rad_s;  // the encoder's position/velocity tracking loop

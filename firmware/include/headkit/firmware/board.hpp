@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The little the control core needs of a board: a clock, the encoders, the motor bridges,
 // the serial port, the watchdog and the e-stop input. Each board (boards/*) implements it;
 // the core includes nothing of any board. Called from the control tick, so every method

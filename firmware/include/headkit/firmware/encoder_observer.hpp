@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Position and velocity from a quantized encoder: a second-order tracking loop (a PLL on
 // the position, as ODrive does), critically damped at `bandwidth`. Differencing counts at
 // 10 kHz would give velocity steps of a whole count per tick (0.7 rad/s here); the loop

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The gains a host may set on an axis, bounded by the axis's own model so that no value
 // the wire can carry makes the cascade unstable at the loop rate. With the velocity
 // loop's bandwidth w_v = velocity_kp / inertia:
@@ -63,7 +64,8 @@ constexpr GainField check_gains(const AxisGains& g, const AxisModel& m, const Ga
     return GainField::velocity_ki;
   }
   if (!(g.acceleration_ff >= 0.0f && g.acceleration_ff <= 2.0f)) return GainField::acceleration_ff;
-  if (!(g.integrator_limit_Nm >= 0.0f && g.integrator_limit_Nm <= m.max_torque_Nm())) return GainField::integrator_limit;
+  if (!(g.integrator_limit_Nm >= 0.0f && g.integrator_limit_Nm <= m.max_torque_Nm()))
+    return GainField::integrator_limit;
   return GainField::none;
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Everything a board tells the control core: the three axes (alt, az_left, az_right), the
 // loop rate, the command watchdog, and the head's geometry and camera for pixel fixation.
 #pragma once
@@ -42,14 +43,14 @@ struct HeadConfig {
   const char* board_name;
   AxisConfig axes[kAxisCount];
   uint32_t loop_rate_hz;
-  uint32_t watchdog_ms;           // host silent this long while moving: controlled stop
-  uint32_t pursuit_timeout_ms;    // no pursuit target this long: controlled stop
-  float pursuit_capture_rad;      // a pursuit target farther than this is caught by a saccade first
-  float stall_error_rad;          // following error beyond this ...
-  uint32_t stall_ms;              // ... for this long: stall fault
-  uint32_t encoder_stuck_ms;      // counts frozen while driven at half torque or more: encoder fault
-                                  // (at half torque an axis moves a count in under a ms)
-  float limit_margin_rad;         // measured position beyond a soft limit by this: fault
+  uint32_t watchdog_ms;         // host silent this long while moving: controlled stop
+  uint32_t pursuit_timeout_ms;  // no pursuit target this long: controlled stop
+  float pursuit_capture_rad;    // a pursuit target farther than this is caught by a saccade first
+  float stall_error_rad;        // following error beyond this ...
+  uint32_t stall_ms;            // ... for this long: stall fault
+  uint32_t encoder_stuck_ms;    // counts frozen while driven at half torque or more: encoder fault
+                                // (at half torque an axis moves a count in under a ms)
+  float limit_margin_rad;       // measured position beyond a soft limit by this: fault
   fx::HeadGeometry geometry;
   fx::Camera camera;
   // An unstable loop (OscillationMonitor): the following error swinging across +-this ...

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The control core: three axes under one supervisor, served over the protocol. A board
 // feeds it received bytes (on_byte) and calls tick() at the loop rate; it reads the
 // encoders and drives the bridges through Board. Per tick and axis: the encoder observer,
@@ -90,7 +91,7 @@ class HeadController {
     // Pursuit: the streamed target is (position, velocity) at track_t0_us.
     float track_position_rad = 0, track_velocity_rad_s = 0, track_acceleration_rad_s2 = 0;
     uint32_t track_t0_us = 0, track_rx_us = 0;
-    bool pursuit_pending = false;  // a catch-up saccade runs, then tracking
+    bool pursuit_pending = false;    // a catch-up saccade runs, then tracking
     uint32_t stop_settle_ticks = 0;  // a stop's reference at rest, the axis not yet
     // Measurement and fault detection.
     int32_t counts = 0, stuck_counts = 0;
@@ -142,8 +143,8 @@ class HeadController {
   Transmit transmit_;
   protocol::FirmwareEndpoint<HeadController, Transmit> endpoint_;
 
-  uint16_t faults_ = 0;         // latched until an enable clears them
-  uint16_t events_ = 0;         // reported in the next telemetry frame, then cleared
+  uint16_t faults_ = 0;  // latched until an enable clears them
+  uint16_t events_ = 0;  // reported in the next telemetry frame, then cleared
   uint32_t last_host_frames_ = 0, last_host_us_ = 0;
   bool watchdog_fired_ = false;
   bool estop_input_was_ = false;
@@ -156,8 +157,8 @@ class HeadController {
   // Frozen counts while pushing at 3x friction (not hard) are a fault after this many
   // times encoder_stuck_ms.
   static constexpr uint32_t kEncoderStuckFrictionFactor = 10;
-  static constexpr uint32_t kDriveCheckTicks = 50;       // 5 ms at 10 kHz
-  static constexpr float kRestSpeed_rad_s = 0.01f;        // 0.6 deg/s: a stop has ended
+  static constexpr uint32_t kDriveCheckTicks = 50;  // 5 ms at 10 kHz
+  static constexpr float kRestSpeed_rad_s = 0.01f;  // 0.6 deg/s: a stop has ended
   static constexpr uint32_t kStopSettle_ms = 50;
   static constexpr float kDriveDeliveredShare = 0.4f;
   uint64_t tick_ns_sum_ = 0;

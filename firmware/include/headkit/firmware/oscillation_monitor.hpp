@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Watches one axis's following error for the signature of an unstable loop: the error
 // swinging from beyond +threshold to beyond -threshold and back, `half_cycles` times
 // within `window_ticks`. A saccade's overshoot swings once or twice; a loop ringing or

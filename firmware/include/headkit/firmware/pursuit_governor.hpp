@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The pursuit reference: each tick, the next (position, velocity, acceleration) the axis
 // is asked to follow toward a streamed target, within the axis's limits whatever the
 // target does. The target is clamped to the soft limits and its velocity to the axis's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Time-optimal point-to-point motion for one axis within velocity and acceleration limits
 // (a trapezoid, or a triangle when the move is too short to reach full speed), from any
 // current position and velocity to rest at a target: the saccade generator. Float (the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The MCU's clock seen from the host: each exchange gives (host send time, MCU time in the
 // reply, host receive time). Exchanges with the smallest round trips bound the MCU time
 // best, so only those near the minimum round trip of a recent window enter a least-squares
@@ -20,7 +21,8 @@ namespace headkit::device {
 
 class ClockSync {
  public:
-  explicit ClockSync(std::size_t window = 256, double rtt_margin_us = 50.0) : window_(window), margin_us_(rtt_margin_us) {}
+  explicit ClockSync(std::size_t window = 256, double rtt_margin_us = 50.0)
+      : window_(window), margin_us_(rtt_margin_us) {}
 
   // One exchange: host clock (us) at send and at receive; the MCU's 24-bit stamp.
   void add(int64_t host_sent_us, uint32_t mcu_stamp_24, int64_t host_received_us);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Text the head sends (its firmware build, board and axis names: fixed-size fields of
 // bytes) made safe to print, to put in JSON and to hand to Python: well-formed UTF-8 is
 // kept; any other byte (a character cut at the field's end, a control character, stray

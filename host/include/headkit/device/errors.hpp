@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Every error the device client (Session, HeadClient, the transports) throws, in one
 // place. All derive from DeviceError, itself a headkit::Error, so a program can catch
 // "anything the head or its link did" apart from its own bad arguments (InvalidArgument,
@@ -29,7 +30,10 @@ class DeviceError : public Error {
 class PortUnavailable : public DeviceError {
  public:
   PortUnavailable(const std::string& port, const std::string& os_reason, int os_error = 0)
-      : DeviceError("cannot open " + port + ": " + os_reason), port_(port), os_reason_(os_reason), os_error_(os_error) {}
+      : DeviceError("cannot open " + port + ": " + os_reason),
+        port_(port),
+        os_reason_(os_reason),
+        os_error_(os_error) {}
   const std::string& port() const { return port_; }
   const std::string& os_reason() const { return os_reason_; }
   int os_error() const { return os_error_; }
@@ -104,7 +108,8 @@ struct AxisFault {
 // axes() has them per axis (alt, az_left, az_right), codes() the head's fault flags.
 class DeviceFault : public DeviceError {
  public:
-  DeviceFault(const std::string& what, std::array<AxisFault, protocol::kAxes> axes, std::vector<protocol::FaultCode> codes)
+  DeviceFault(const std::string& what, std::array<AxisFault, protocol::kAxes> axes,
+              std::vector<protocol::FaultCode> codes)
       : DeviceError(what), axes_(std::move(axes)), codes_(std::move(codes)) {
     for (const auto c : codes_) names_.emplace_back(protocol::fault_name(static_cast<uint8_t>(c)));
   }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A byte stream of the headkit protocol (a capture of either direction of the link) as
 // text: one line per frame with its header and its message's fields, and a summary of
 // what was rejected (headkit-framedump; the golden traces are checked through it).

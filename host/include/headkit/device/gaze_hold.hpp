@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Holding the gaze on a LAB point while the arm moves the head: the host computes, for
 // each stream instant, the angles that fixate the point from where FLANGE is and the
 // gaze-Jacobian rates that keep it fixated as FLANGE moves (gaze_jacobian.hpp), and
@@ -48,8 +49,8 @@ struct GazeHoldOptions {
   // A camera's frame rate. 100 Hz of setpoints is 4.7 kB/s; QEMU's UART model takes only
   // ~10 kB/s from its pty, less when the host is busy, and at 200 Hz queued them now and then.
   double stream_hz = 100;
-  bool feed_forward = true;   // stream the gaze-Jacobian rates, else positions only
-  double tail_s = 0.2;        // keep streaming the final target this long after the motion
+  bool feed_forward = true;  // stream the gaze-Jacobian rates, else positions only
+  double tail_s = 0.2;       // keep streaming the final target this long after the motion
   // Stream more slowly while the link falls behind (StreamRateGovernor), down to
   // min_stream_hz, rather than queue targets until the firmware refuses them as late.
   // Off: always stream_hz.
@@ -59,8 +60,8 @@ struct GazeHoldOptions {
 
 // What a hold streamed.
 struct GazeHoldRun {
-  double start_host_us = 0;  // host time of t = 0
-  StreamRateSummary rate;    // the stream rate used (rate.reduced: below stream_hz at times)
+  double start_host_us = 0;   // host time of t = 0
+  StreamRateSummary rate;     // the stream rate used (rate.reduced: below stream_hz at times)
   uint32_t late_refused = 0;  // targets the firmware refused as late, and tolerated (see hold_gaze_run)
 };
 

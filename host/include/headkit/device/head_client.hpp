@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head as a vision program sees it: status in degrees, moves that are checked against
 // the firmware's soft limits before anything is sent, waiting for a move to settle, smooth
 // pursuit targets on the MCU's clock, and a telemetry recorder. Built on Session (one I/O
@@ -5,8 +6,8 @@
 #pragma once
 
 #include <array>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -18,9 +19,9 @@
 #include "headkit/device/late_target_watch.hpp"
 #include "headkit/device/session.hpp"
 #include "headkit/head_geometry.hpp"
-#include "headkit/shared/eye.hpp"
 #include "headkit/protocol/head_state.hpp"
 #include "headkit/shared/drive_model.hpp"
+#include "headkit/shared/eye.hpp"
 
 namespace headkit::device {
 

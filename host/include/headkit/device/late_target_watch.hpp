@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Watches a stretch of streaming for pursuit targets the firmware refused as too late to
 // follow (FaultCode::target_late: the link ran behind). Made before the stream;
 // refused_so_far() is a cheap look during it (what has arrived: refusals still on the

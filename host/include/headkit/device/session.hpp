@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A session with a head controller over any Transport: the handshake (identify, schema
 // check, clock sync), commands that block until the firmware acknowledges them (window,
 // retransmission, timeouts: headkit/protocol/reliability.hpp), fire-and-forget setpoints, a
@@ -14,8 +15,8 @@
 #pragma once
 
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <functional>
 #include <map>
@@ -219,7 +220,7 @@ class Session {
   uint32_t session_nonce_ = 0;
   bool seen_own_session_ = false;  // an answer with this session's nonce arrived
   std::atomic<bool> taken_over_{false};
-  int foreign_version_ = -1;       // the protocol version of frames of another version seen
+  int foreign_version_ = -1;         // the protocol version of frames of another version seen
   int32_t keepalive_sequence_ = -1;  // the ping in flight, if any
   int64_t last_queued_us_ = 0;
   Clock::time_point epoch_ = Clock::now();

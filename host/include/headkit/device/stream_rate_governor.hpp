@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // How fast to stream pursuit targets over a link that may not keep up. A busy host (or a
 // QEMU head starved of CPU) drains the serial link more slowly than targets are written
 // to it; they queue, arrive ever later, and the firmware refuses those more than its
@@ -68,9 +69,9 @@ class StreamRateGovernor {
  private:
   StreamRateOptions options_;
   double rate_hz_;
-  double link_floor_ms_;   // the least lateness seen (NaN until some)
-  double last_s_;          // of the last update (NaN before the first)
-  double last_cut_s_;      // of the last cut (NaN before the first)
+  double link_floor_ms_;  // the least lateness seen (NaN until some)
+  double last_s_;         // of the last update (NaN before the first)
+  double last_cut_s_;     // of the last cut (NaN before the first)
   int cuts_ = 0;
   std::vector<double> rates_hz_;  // the rate of each update, for the summary
 };

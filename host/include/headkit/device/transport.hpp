@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Byte transports to a head controller: real serial ports through libserialport
 // (enumeration with USB VID/PID, description, manufacturer, serial number; baud rate; flow
 // control) and, because libserialport will not open pseudo-terminals, POSIX termios for

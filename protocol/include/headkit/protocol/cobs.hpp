@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Consistent Overhead Byte Stuffing with a 0x00 delimiter: a frame of up to 254 bytes
 // costs exactly one byte of stuffing plus the delimiter, and a receiver always
 // resynchronises at the next 0x00 whatever came before. Freestanding, no allocation.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // CRC-32C (Castagnoli, reflected polynomial 0x82F63B78), chosen from Koopman's tables for
 // the protocol's frames of at most 254 bytes: Hamming distance 6 up to 5243 data bits, so
 // every error of up to 5 bits in a frame is detected, and every burst up to 32 bits.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The enums that travel on the wire (axis state, fault codes, Nak reasons) each have one
 // table of (value, name): both ends print names from it, and the schema hash folds it in
 // (messages.hpp), so renumbering or renaming a value changes the hash and a host built

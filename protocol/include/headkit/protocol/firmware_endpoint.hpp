@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The firmware's end of the link, portable: bytes in, frames out. It runs every command
 // exactly once and in order (CommandReceiver), answers each with an ack or a specific nak,
 // applies the newest setpoint only (SetpointFilter), obeys nothing from a host whose
@@ -218,9 +219,7 @@ class FirmwareEndpoint {
         commands_.hold(h.sequence, h.message_id, rx_.payload(), rx_.payload_size());
         reply_nak(commands_.expected(), 0, NakReason::resend, 0, false);
         break;
-      case Receiver::Verdict::out_of_order:
-        reply_nak(commands_.expected(), 0, NakReason::resend, 0, false);
-        break;
+      case Receiver::Verdict::out_of_order: reply_nak(commands_.expected(), 0, NakReason::resend, 0, false); break;
       case Receiver::Verdict::duplicate: {
         const auto* r = commands_.cached(h.sequence);
         uint8_t wire[kMaxWireSize];
@@ -246,7 +245,8 @@ class FirmwareEndpoint {
     }
     if (h.message_id == AxisTargets::kId) {
       AxisTargets t;
-      if (decode_payload(rx_.payload(), rx_.payload_size(), t) == DecodeError::none && axis_setpoints_.accept(h.sequence)) {
+      if (decode_payload(rx_.payload(), rx_.payload_size(), t) == DecodeError::none &&
+          axis_setpoints_.accept(h.sequence)) {
         handler_.setpoint(t, now_us_);
       }
     } else if (h.message_id == FixationTarget::kId) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One frame on the wire:
 //   0x00 COBS( header(7) | payload(0..243) | CRC-32C(4) ) 0x00
 // Every frame starts and ends with the delimiter (COBS framing as commonly deployed), so
@@ -22,7 +23,7 @@ inline constexpr size_t kHeaderSize = 7;
 inline constexpr size_t kCrcSize = 4;
 inline constexpr size_t kMaxFrameSize = 254;  // header + payload + CRC, before stuffing
 inline constexpr size_t kMaxPayloadSize = kMaxFrameSize - kHeaderSize - kCrcSize;  // 243
-inline constexpr size_t kMaxWireSize = kMaxFrameSize + 3;  // + COBS code byte + two delimiters
+inline constexpr size_t kMaxWireSize = kMaxFrameSize + 3;                          // + COBS code byte + two delimiters
 inline constexpr size_t kFramingOverhead = 1 + 2 + kCrcSize;
 
 struct FrameHeader {
@@ -37,7 +38,8 @@ inline constexpr uint32_t kTimeMask = 0xFFFFFFu;
 // nearest way round the 16.8 s wrap, within +-8.4 s.
 constexpr int32_t time_offset_us(uint32_t stamp, uint32_t reference_us) {
   const uint32_t d = (stamp - reference_us) & kTimeMask;
-  return d >= (kTimeMask + 1) / 2 ? static_cast<int32_t>(d) - static_cast<int32_t>(kTimeMask + 1) : static_cast<int32_t>(d);
+  return d >= (kTimeMask + 1) / 2 ? static_cast<int32_t>(d) - static_cast<int32_t>(kTimeMask + 1)
+                                  : static_cast<int32_t>(d);
 }
 
 // Header and payload to wire bytes, delimiter included. Returns the byte count, or 0 if
@@ -54,7 +56,7 @@ struct FrameCounters {
   uint32_t bad_stuffing = 0;  // malformed COBS
   uint32_t too_short = 0;     // shorter than header + CRC
   uint32_t bad_crc = 0;
-  uint32_t bad_version = 0;   // good CRC, another protocol version: dropped
+  uint32_t bad_version = 0;    // good CRC, another protocol version: dropped
   uint32_t bytes_dropped = 0;  // bytes of every rejected frame
 };
 

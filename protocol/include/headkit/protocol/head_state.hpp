@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the head reports about itself, named once for the firmware and the host: each
 // axis's state (Telemetry::state), the fault flags (Telemetry::faults) and the codes of
 // FaultReport events. Each enum is one list of (name, wire value) from which both the
@@ -14,27 +15,27 @@ namespace headkit::protocol {
 enum class AxisIndex : uint8_t { alt = 0, az_left = 1, az_right = 2 };
 inline constexpr const char* kAxisNames[] = {"alt", "az_left", "az_right"};
 
-#define HEADKIT_AXIS_STATES(X)                                                            \
-  X(disabled, 0) /* motor off */                                                         \
-  X(holding, 1)  /* at rest on its target */                                             \
-  X(moving, 2)   /* following a saccade trajectory */                                    \
-  X(tracking, 3) /* following a streamed target (pursuit) */                             \
-  X(stopping, 4) /* a controlled stop: decelerating to rest at the board's limit, then   \
-                    holding (watchdog), disabled (disable), fault or estop */            \
-  X(fault, 5)    /* winding shorted (braking), unpowered, until an enable clears it */   \
+#define HEADKIT_AXIS_STATES(X)                                                         \
+  X(disabled, 0) /* motor off */                                                       \
+  X(holding, 1)  /* at rest on its target */                                           \
+  X(moving, 2)   /* following a saccade trajectory */                                  \
+  X(tracking, 3) /* following a streamed target (pursuit) */                           \
+  X(stopping, 4) /* a controlled stop: decelerating to rest at the board's limit, then \
+                    holding (watchdog), disabled (disable), fault or estop */          \
+  X(fault, 5)    /* winding shorted (braking), unpowered, until an enable clears it */ \
   X(estop, 6)    /* winding shorted (braking), unpowered: emergency stop */
 
 // Telemetry::faults, one bit each; FaultReport::code is the bit's index.
 #define HEADKIT_FAULT_CODES(X)                                                                          \
-  X(encoder, 0)         /* counts stuck while driven hard, or a jump no motor can make */              \
-  X(stall, 1)           /* following error beyond its bound for too long, or a weak drive */           \
-  X(position_limit, 2)  /* the measured position left the soft limits by more than the margin */       \
-  X(target_rejected, 3) /* a target beyond a soft limit was refused (event only) */                    \
-  X(watchdog, 4)        /* the host went quiet: controlled stop */                                     \
-  X(estop, 5)           /* emergency stop (input or command) */                                        \
-  X(overrun, 6)         /* a control tick ran past its period */                                       \
+  X(encoder, 0)         /* counts stuck while driven hard, or a jump no motor can make */               \
+  X(stall, 1)           /* following error beyond its bound for too long, or a weak drive */            \
+  X(position_limit, 2)  /* the measured position left the soft limits by more than the margin */        \
+  X(target_rejected, 3) /* a target beyond a soft limit was refused (event only) */                     \
+  X(watchdog, 4)        /* the host went quiet: controlled stop */                                      \
+  X(estop, 5)           /* emergency stop (input or command) */                                         \
+  X(overrun, 6)         /* a control tick ran past its period */                                        \
   X(target_late, 7)     /* a pursuit target stamped too far from when it arrived was refused (event) */ \
-  X(oscillation, 8)     /* the following error kept swinging across its band: the loop rings */        \
+  X(oscillation, 8)     /* the following error kept swinging across its band: the loop rings */         \
   X(overspeed, 9)       /* an axis ran faster than its loop would ever ask: a runaway */
 
 enum class AxisState : uint8_t { HEADKIT_AXIS_STATES(HEADKIT_ENUM_VALUE) };

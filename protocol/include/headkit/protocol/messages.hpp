@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Every message of the protocol, defined once: each struct lists its fields in one
 // `fields` function, from which both ends get the encoder, the decoder, the payload size
 // and the schema hash (wire.hpp). Angles are binary-angle steps (2^32 per turn) as int32,
@@ -14,7 +15,7 @@
 
 namespace headkit::protocol {
 
-inline constexpr int kAxes = 3;  // alt, az_left, az_right (kAxisNames)
+inline constexpr int kAxes = 3;                             // alt, az_left, az_right (kAxisNames)
 inline constexpr uint8_t kAllAxesMask = (1u << kAxes) - 1;  // Enable / Disable: every axis
 // Commands the firmware takes ahead of the one it waits for (Identify::receive_window).
 inline constexpr uint8_t kReceiveWindow = 8;
@@ -28,9 +29,9 @@ enum class Traffic : uint8_t {
   event,      // fault reports and debug text
 };
 
-#define HEADKIT_MESSAGE(ID, NAME, TRAFFIC)                 \
-  static constexpr uint8_t kId = ID;                       \
-  static constexpr const char* kName = NAME;               \
+#define HEADKIT_MESSAGE(ID, NAME, TRAFFIC)   \
+  static constexpr uint8_t kId = ID;         \
+  static constexpr const char* kName = NAME; \
   static constexpr Traffic kTraffic = Traffic::TRAFFIC;
 
 // The host's first command (sent with the sync flag): starts a session and tells the
@@ -41,7 +42,8 @@ struct IdentifyRequest {
   // Random per session: a sync with another nonce starts a new session even if its
   // sequence happens to equal the last session's (a retransmitted sync keeps its nonce).
   uint32_t session_nonce = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("host_schema_hash", s.host_schema_hash);
     v.field("session_nonce", s.session_nonce);
   }
@@ -61,7 +63,8 @@ struct Identify {
   int32_t counts_per_rev[kAxes] = {};
   uint32_t loop_rate_hz = 0;
   uint8_t receive_window = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("protocol_version", s.protocol_version);
     v.field("firmware_build", s.firmware_build);
     v.field("board", s.board);
@@ -91,7 +94,8 @@ struct AxisTargets {
   // When kHasApplyTime: the MCU time (its low 24 bits, as in frame headers; within 8 s
   // of now) at which angle holds; with kHasVelocity the firmware extrapolates from there.
   uint32_t apply_at_us = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("angle", s.angle);
     v.field("velocity", s.velocity);
     v.field("flags", s.flags);
@@ -104,7 +108,8 @@ struct FixationTarget {
   HEADKIT_MESSAGE(0x11, "fixation_target", setpoint)
   uint8_t eye = 0;  // 0 left, 1 right
   int32_t pixel_x = 0, pixel_y = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("eye", s.eye);
     v.field("pixel_x", s.pixel_x);
     v.field("pixel_y", s.pixel_y);
@@ -116,7 +121,8 @@ struct SetLimits {
   HEADKIT_MESSAGE(0x20, "set_limits", command)
   uint8_t axis = 0;
   int32_t min_angle = 0, max_angle = 0, max_velocity = 0, max_acceleration = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("axis", s.axis);
     v.field("min_angle", s.min_angle);
     v.field("max_angle", s.max_angle);
@@ -134,7 +140,8 @@ struct SetGains {
   HEADKIT_MESSAGE(0x21, "set_gains", command)
   uint8_t axis = 0;
   int32_t position_kp = 0, velocity_kp = 0, velocity_ki = 0, acceleration_ff = 0, integrator_limit = 0;  // Q16
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("axis", s.axis);
     v.field("position_kp", s.position_kp);
     v.field("velocity_kp", s.velocity_kp);
@@ -155,7 +162,8 @@ struct SetTrajectory {
   int32_t max_velocity = 0;      // steps per ms
   int32_t max_acceleration = 0;  // steps per ms^2
   int32_t max_jerk = 0;          // steps per ms^3; 0: trapezoid
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("axis", s.axis);
     v.field("max_velocity", s.max_velocity);
     v.field("max_acceleration", s.max_acceleration);
@@ -167,28 +175,40 @@ struct SetTrajectory {
 struct Enable {
   HEADKIT_MESSAGE(0x23, "enable", command)
   uint8_t axis_mask = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("axis_mask", s.axis_mask); }
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
+    v.field("axis_mask", s.axis_mask);
+  }
   constexpr bool valid() const { return axis_mask != 0 && (axis_mask & ~kAllAxesMask) == 0; }
 };
 
 struct Disable {
   HEADKIT_MESSAGE(0x24, "disable", command)
   uint8_t axis_mask = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("axis_mask", s.axis_mask); }
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
+    v.field("axis_mask", s.axis_mask);
+  }
   constexpr bool valid() const { return axis_mask != 0 && (axis_mask & ~kAllAxesMask) == 0; }
 };
 
 struct EStop {
   HEADKIT_MESSAGE(0x25, "estop", command)
   uint8_t reason = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("reason", s.reason); }
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
+    v.field("reason", s.reason);
+  }
   constexpr bool valid() const { return true; }
 };
 
 struct TelemetryRequest {
   HEADKIT_MESSAGE(0x26, "telemetry_request", command)
   uint16_t rate_hz = 0;  // 0 stops the stream
-  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("rate_hz", s.rate_hz); }
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
+    v.field("rate_hz", s.rate_hz);
+  }
   constexpr bool valid() const { return rate_hz <= 10000; }
 };
 
@@ -199,7 +219,10 @@ struct TelemetryRequest {
 struct AxisModelRequest {
   HEADKIT_MESSAGE(0x2A, "axis_model_request", command)
   uint8_t axis = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("axis", s.axis); }
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
+    v.field("axis", s.axis);
+  }
   constexpr bool valid() const { return axis < kAxes; }
 };
 
@@ -216,7 +239,8 @@ struct AxisModelReport {
   // The board's saccade limits (set_trajectory and set_limits narrow the running ones;
   // these are the ceiling) and the running soft limits.
   float max_velocity_rad_s = 0, max_acceleration_rad_s2 = 0, soft_min_rad = 0, soft_max_rad = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("axis", s.axis);
     v.field("inertia_kgm2", s.inertia_kgm2);
     v.field("torque_per_amp_Nm", s.torque_per_amp_Nm);
@@ -238,13 +262,14 @@ struct AxisModelReport {
   }
   // Every value finite; the ones that divide or bound positive.
   constexpr bool valid() const {
-    const float positive[] = {inertia_kgm2, torque_per_amp_Nm, volts_per_rad_s, resistance_ohm, supply_V,
-                              current_limit_A, max_velocity_rad_s, max_acceleration_rad_s2};
+    const float positive[] = {inertia_kgm2, torque_per_amp_Nm, volts_per_rad_s,    resistance_ohm,
+                              supply_V,     current_limit_A,   max_velocity_rad_s, max_acceleration_rad_s2};
     for (float x : positive) {
       if (!(x > 0 && x < 3.0e38f)) return false;
     }
-    const float any[] = {coulomb_friction_Nm, viscous_friction_Nms, position_kp_per_s, velocity_kp_Nms,
-                         velocity_ki_Nm_per_rad, acceleration_ff, integrator_limit_Nm, soft_min_rad, soft_max_rad};
+    const float any[] = {coulomb_friction_Nm, viscous_friction_Nms,   position_kp_per_s,
+                         velocity_kp_Nms,     velocity_ki_Nm_per_rad, acceleration_ff,
+                         integrator_limit_Nm, soft_min_rad,           soft_max_rad};
     for (float x : any) {
       if (!(x > -3.0e38f && x < 3.0e38f)) return false;
     }
@@ -254,7 +279,8 @@ struct AxisModelReport {
 
 struct StatsRequest {
   HEADKIT_MESSAGE(0x27, "stats_request", command)
-  template <class S, class V> static constexpr void fields(S&, V&) {}
+  template <class S, class V>
+  static constexpr void fields(S&, V&) {}
   constexpr bool valid() const { return true; }
 };
 
@@ -262,7 +288,8 @@ struct StatsRequest {
 // tells the firmware's command watchdog that the host is alive.
 struct Ping {
   HEADKIT_MESSAGE(0x29, "ping", command)
-  template <class S, class V> static constexpr void fields(S&, V&) {}
+  template <class S, class V>
+  static constexpr void fields(S&, V&) {}
   constexpr bool valid() const { return true; }
 };
 
@@ -274,7 +301,8 @@ struct Ack {
   uint16_t sequence = 0;  // of the command acknowledged
   uint8_t message_id = 0;
   uint32_t session_nonce = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("sequence", s.sequence);
     v.field("message_id", s.message_id);
     v.field("session_nonce", s.session_nonce);
@@ -283,18 +311,18 @@ struct Ack {
 };
 
 // Why a command was refused.
-#define HEADKIT_NAK_REASONS(X)                                                                       \
-  X(unknown_message, 1)                                                                              \
-  X(wrong_length, 2)                                                                                 \
-  X(out_of_range, 3)                                                                                 \
-  X(beyond_limits, 4)                                                                                \
-  X(schema_mismatch, 5)                                                                              \
-  X(not_enabled, 6)                                                                                  \
-  X(faulted, 7)                                                                                      \
-  X(not_synced, 8)       /* no session: the host must handshake (identify with the sync flag) */     \
-  X(resend, 9)           /* not a refusal: "a command is missing, send `sequence` again" */         \
-  X(version_mismatch, 10) /* the frame was of another protocol version; detail: the firmware's */   \
-  X(not_at_rest, 11)     /* enable of an axis still moving (braked or released): wait for rest */
+#define HEADKIT_NAK_REASONS(X)                                                                    \
+  X(unknown_message, 1)                                                                           \
+  X(wrong_length, 2)                                                                              \
+  X(out_of_range, 3)                                                                              \
+  X(beyond_limits, 4)                                                                             \
+  X(schema_mismatch, 5)                                                                           \
+  X(not_enabled, 6)                                                                               \
+  X(faulted, 7)                                                                                   \
+  X(not_synced, 8)        /* no session: the host must handshake (identify with the sync flag) */ \
+  X(resend, 9)            /* not a refusal: "a command is missing, send `sequence` again" */      \
+  X(version_mismatch, 10) /* the frame was of another protocol version; detail: the firmware's */ \
+  X(not_at_rest, 11)      /* enable of an axis still moving (braked or released): wait for rest */
 
 enum class NakReason : uint8_t { HEADKIT_NAK_REASONS(HEADKIT_ENUM_VALUE) };
 inline constexpr EnumName kNakReasonNames[] = {HEADKIT_NAK_REASONS(HEADKIT_ENUM_NAME)};
@@ -309,7 +337,8 @@ struct Nak {
   uint8_t reason = 0;  // NakReason
   int32_t detail = 0;
   uint32_t session_nonce = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("sequence", s.sequence);
     v.field("message_id", s.message_id);
     v.field("reason", s.reason);
@@ -324,16 +353,17 @@ struct Nak {
 // fault flags and the receive errors since the previous telemetry frame.
 struct Telemetry {
   HEADKIT_MESSAGE(0x40, "telemetry", telemetry)
-  static constexpr int32_t kFollowingErrorStepsPerUnit = 1 << 12;  // one unit: 2^-20 turn
+  static constexpr int32_t kFollowingErrorStepsPerUnit = 1 << 12;     // one unit: 2^-20 turn
   static constexpr int32_t kVelocityStepsPerSecondPerUnit = 1 << 20;  // one unit: 2^-12 turn/s
-  int32_t position[kAxes] = {};         // binary-angle steps
-  int16_t following_error[kAxes] = {};  // 2^-20 turn (0.00034 deg), saturating
-  int16_t velocity[kAxes] = {};         // 2^-12 turn/s (0.088 deg/s), saturating
-  int8_t effort[kAxes] = {};            // percent of the output limit
-  uint8_t state[kAxes] = {};            // AxisState of the firmware
+  int32_t position[kAxes] = {};                                       // binary-angle steps
+  int16_t following_error[kAxes] = {};                                // 2^-20 turn (0.00034 deg), saturating
+  int16_t velocity[kAxes] = {};                                       // 2^-12 turn/s (0.088 deg/s), saturating
+  int8_t effort[kAxes] = {};                                          // percent of the output limit
+  uint8_t state[kAxes] = {};                                          // AxisState of the firmware
   uint16_t faults = 0;
-  uint8_t rx_errors = 0;                // since the previous telemetry, saturating
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  uint8_t rx_errors = 0;  // since the previous telemetry, saturating
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("position", s.position);
     v.field("following_error", s.following_error);
     v.field("velocity", s.velocity);
@@ -361,7 +391,8 @@ struct Stats {
   uint32_t duplicates = 0, naks_sent = 0;
   uint32_t rx_bad_version = 0;     // frames of another protocol version, dropped
   uint32_t refused_setpoints = 0;  // setpoints from a host whose schema differs, dropped
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("loop_time_max_ns", s.loop_time_max_ns);
     v.field("loop_time_mean_ns", s.loop_time_mean_ns);
     v.field("cpu_load_permille", s.cpu_load_permille);
@@ -386,7 +417,8 @@ struct FaultReport {
   uint8_t code = 0;
   uint8_t axis = 0;
   int32_t detail = 0;
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("code", s.code);
     v.field("axis", s.axis);
     v.field("detail", s.detail);
@@ -397,7 +429,8 @@ struct FaultReport {
 // Each message's own hash, so a host can say which messages differ from the firmware's.
 struct SchemaRequest {
   HEADKIT_MESSAGE(0x28, "schema_request", command)
-  template <class S, class V> static constexpr void fields(S&, V&) {}
+  template <class S, class V>
+  static constexpr void fields(S&, V&) {}
   constexpr bool valid() const { return true; }
 };
 
@@ -407,7 +440,8 @@ struct SchemaReport {
   uint8_t count = 0;
   uint8_t ids[kMaxSchemaEntries] = {};
   uint32_t hashes[kMaxSchemaEntries] = {};
-  template <class S, class V> static constexpr void fields(S& s, V& v) {
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
     v.field("count", s.count);
     v.field("ids", s.ids);
     v.field("hashes", s.hashes);
@@ -418,7 +452,10 @@ struct SchemaReport {
 struct DebugText {
   HEADKIT_MESSAGE(0x51, "debug_text", event)
   Text<200> text;
-  template <class S, class V> static constexpr void fields(S& s, V& v) { v.field("text", s.text); }
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
+    v.field("text", s.text);
+  }
   constexpr bool valid() const { return true; }
 };
 
@@ -427,9 +464,9 @@ struct DebugText {
 template <class... M>
 struct MessageList {};
 using AllMessages =
-    MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, SetTrajectory, Enable, Disable,
-                EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ping, AxisModelRequest, Ack, Nak, Telemetry, Stats,
-                SchemaReport, AxisModelReport, FaultReport, DebugText>;
+    MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, SetTrajectory, Enable,
+                Disable, EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ping, AxisModelRequest, Ack, Nak,
+                Telemetry, Stats, SchemaReport, AxisModelReport, FaultReport, DebugText>;
 
 template <class M>
 struct Tag {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The three traffic classes' rules, portable and allocation-free (firmware and host alike).
 // Each class numbers its frames in its own 16-bit sequence space, compared modulo 2^16.
 //   setpoints  SetpointFilter: latest wins; stale or out-of-order ones are dropped.
@@ -17,8 +18,8 @@
 namespace headkit::protocol {
 
 // The largest answer a command receiver keeps for resending: an Ack or a Nak.
-inline constexpr size_t kAnswerPayloadSize =
-    payload_size<Ack>() > payload_size<Nak>() ? payload_size<Ack>() : payload_size<Nak>();
+inline constexpr size_t kAnswerPayloadSize = payload_size<Ack>() > payload_size<Nak>() ? payload_size<Ack>()
+                                                                                       : payload_size<Nak>();
 
 // Header flag: this command restarts the command sequence at its number (the first
 // command of a session, which is the identify request).

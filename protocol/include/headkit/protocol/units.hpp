@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The wire's units in degrees: binary-angle steps (2^32 per turn) for angles, steps per
 // millisecond for speeds, steps per millisecond squared for accelerations. One place, so
 // the host, the tools and the tests cannot disagree about a factor of 1000.

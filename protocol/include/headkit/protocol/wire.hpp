@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Little-endian field codecs (floats as their IEEE 754 bits) over a bounded buffer, and the visitors that give every
 // message its encoder, decoder, size and schema hash from one field list. Freestanding.
 #pragma once
@@ -34,27 +35,57 @@ struct Text {
 namespace wire {
 
 // Type codes folded into the schema hash, so a changed field type changes the hash.
-template <class T> struct TypeCode;
-template <> struct TypeCode<uint8_t> { static constexpr uint32_t value = 1; };
-template <> struct TypeCode<int8_t> { static constexpr uint32_t value = 2; };
-template <> struct TypeCode<uint16_t> { static constexpr uint32_t value = 3; };
-template <> struct TypeCode<int16_t> { static constexpr uint32_t value = 4; };
-template <> struct TypeCode<uint32_t> { static constexpr uint32_t value = 5; };
-template <> struct TypeCode<int32_t> { static constexpr uint32_t value = 6; };
-template <> struct TypeCode<float> { static constexpr uint32_t value = 7; };  // IEEE 754 binary32
+template <class T>
+struct TypeCode;
+template <>
+struct TypeCode<uint8_t> {
+  static constexpr uint32_t value = 1;
+};
+template <>
+struct TypeCode<int8_t> {
+  static constexpr uint32_t value = 2;
+};
+template <>
+struct TypeCode<uint16_t> {
+  static constexpr uint32_t value = 3;
+};
+template <>
+struct TypeCode<int16_t> {
+  static constexpr uint32_t value = 4;
+};
+template <>
+struct TypeCode<uint32_t> {
+  static constexpr uint32_t value = 5;
+};
+template <>
+struct TypeCode<int32_t> {
+  static constexpr uint32_t value = 6;
+};
+template <>
+struct TypeCode<float> {
+  static constexpr uint32_t value = 7;
+};  // IEEE 754 binary32
 
 template <class T>
-constexpr size_t size_of() { return sizeof(T); }
+constexpr size_t size_of() {
+  return sizeof(T);
+}
 
 // Counts the encoded size.
 struct Sizer {
   size_t size = 0;
   template <class T>
-  constexpr void field(const char*, const T&) { size += sizeof(T); }
+  constexpr void field(const char*, const T&) {
+    size += sizeof(T);
+  }
   template <class T, size_t N>
-  constexpr void field(const char*, const T (&)[N]) { size += sizeof(T) * N; }
+  constexpr void field(const char*, const T (&)[N]) {
+    size += sizeof(T) * N;
+  }
   template <size_t N>
-  constexpr void field(const char*, const Text<N>&) { size += N; }
+  constexpr void field(const char*, const Text<N>&) {
+    size += N;
+  }
 };
 
 // FNV-1a over field names, type codes and lengths: the schema's fingerprint.
@@ -101,7 +132,9 @@ struct Writer {
     for (size_t i = 0; i < sizeof(T); ++i) out[at++] = static_cast<uint8_t>(u >> (8 * i));
   }
   template <class T>
-  void field(const char*, const T& v) { put(v); }
+  void field(const char*, const T& v) {
+    put(v);
+  }
   template <class T, size_t N>
   void field(const char*, const T (&v)[N]) {
     for (size_t i = 0; i < N; ++i) put(v[i]);
@@ -111,11 +144,23 @@ struct Writer {
     for (size_t i = 0; i < N; ++i) out[at++] = static_cast<uint8_t>(t.chars[i]);
   }
 
-  template <class T> struct Unsigned { using type = T; };
+  template <class T>
+  struct Unsigned {
+    using type = T;
+  };
 };
-template <> struct Writer::Unsigned<int8_t> { using type = uint8_t; };
-template <> struct Writer::Unsigned<int16_t> { using type = uint16_t; };
-template <> struct Writer::Unsigned<int32_t> { using type = uint32_t; };
+template <>
+struct Writer::Unsigned<int8_t> {
+  using type = uint8_t;
+};
+template <>
+struct Writer::Unsigned<int16_t> {
+  using type = uint16_t;
+};
+template <>
+struct Writer::Unsigned<int32_t> {
+  using type = uint32_t;
+};
 
 struct Reader {
   const uint8_t* in;
@@ -127,7 +172,9 @@ struct Reader {
     return static_cast<T>(u);
   }
   template <class T>
-  void field(const char*, T& v) { v = get<T>(); }
+  void field(const char*, T& v) {
+    v = get<T>();
+  }
   void field(const char*, float& v) { v = __builtin_bit_cast(float, get<uint32_t>()); }
   template <class T, size_t N>
   void field(const char*, T (&v)[N]) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A binary angle: 2^32 steps per turn in a uint32, so addition and subtraction wrap at a
 // full turn for free and one step is 2 pi / 2^32 = 1.46e-9 rad.
 #pragma once

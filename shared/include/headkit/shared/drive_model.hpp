@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // One axis's drive as the controller models it: the gearmotor and load referred to the
 // joint (output) side, the gains of its cascaded loop by the project's tuning rule, and
 // the saccade limits the drive allows. SI units throughout (rad, s, N m, V, A); float, for

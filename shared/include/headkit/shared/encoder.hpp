@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Encoder counts <-> joint angle for one axis: a motor encoder of counts_per_motor_rev
 // (after quadrature), a gearbox of gear_num : gear_den motor turns per joint turn, a sense
 // and a zero. Exact rational arithmetic: counts -> angle -> counts is the identity while

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Which camera: the head has two, sharing one altitude axis.
 #pragma once
 

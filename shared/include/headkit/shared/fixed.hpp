@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fixed-point numbers whose Q format and unit are part of the type:
 //   Fixed<16, unit::Millimetre>  a length, raw / 2^16 mm (Q15.16: +-32767 mm, 15 nm steps)
 //   Fixed<16, unit::Pixel>       a pixel coordinate or offset (Q15.16 px)

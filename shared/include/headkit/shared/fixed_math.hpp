@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fixed-point elementary functions, integer-only (no libm, no floating point), constexpr,
 // bit-identical on every target. Worst-case errors against long-double references,
 // measured exhaustively over 16-bit inputs and densely at random
@@ -36,10 +37,10 @@ constexpr SinCos sincos(Angle a) {
   const uint64_t d2 = (d * d) >> 38;                      // Q38, < 3.7e-5
   const uint64_t d3 = (d2 * d) >> 38;
   const uint64_t d4 = (d2 * d2) >> 38;
-  const int64_t sin_d = static_cast<int64_t>(d - (d3 + 3) / 6);             // Q38
+  const int64_t sin_d = static_cast<int64_t>(d - (d3 + 3) / 6);                      // Q38
   const int64_t one_minus_cos_d = static_cast<int64_t>((d2 >> 1) - (d4 + 12) / 24);  // Q38
-  const int64_t s = detail::kSinQ31[index];                // Q31
-  const int64_t c = detail::kSinQ31[256 - index];          // Q31
+  const int64_t s = detail::kSinQ31[index];                                          // Q31
+  const int64_t c = detail::kSinQ31[256 - index];                                    // Q31
   // sin(p + d) = s - s (1 - cos d) + c sin d and cos(p + d) = c - c (1 - cos d) - s sin d,
   // summed in Q62 (every term fits 63 bits), then rounded to Q30.
   const int64_t sin_q62 = (s << 31) - ((s * one_minus_cos_d) >> 7) + ((c * sin_d) >> 7);
@@ -92,20 +93,20 @@ constexpr Angle atan2(int32_t y, int32_t x) {
     ax >>= -shift;
     ay >>= -shift;
   }
-  const uint64_t index = (ay << 8) / ax;                 // floor(256 t), 0..256
-  const uint64_t big_x = (ax << 8) + index * ay;         // 256 (x + t0 y), < 2^40
-  const uint64_t big_y = (ay << 8) - index * ax;         // 256 (y - t0 x), < 2^31
-  const uint64_t u = (big_y << 32) / (big_x >> 8);       // Q40, < 2^32
-  const uint64_t u2 = (u * u) >> 40;                     // Q40
-  const uint64_t u3 = (u2 * u) >> 40;                    // Q40
-  const uint64_t u5 = (u3 * u2) >> 40;                   // Q40
-  const uint64_t atan_u = u - (u3 + 1) / 3 + u5 / 5;     // Q40 rad, < 2^32
-  constexpr uint64_t kStepsPerRadian = 683565276;        // round(2^32 / (2 pi))
+  const uint64_t index = (ay << 8) / ax;              // floor(256 t), 0..256
+  const uint64_t big_x = (ax << 8) + index * ay;      // 256 (x + t0 y), < 2^40
+  const uint64_t big_y = (ay << 8) - index * ax;      // 256 (y - t0 x), < 2^31
+  const uint64_t u = (big_y << 32) / (big_x >> 8);    // Q40, < 2^32
+  const uint64_t u2 = (u * u) >> 40;                  // Q40
+  const uint64_t u3 = (u2 * u) >> 40;                 // Q40
+  const uint64_t u5 = (u3 * u2) >> 40;                // Q40
+  const uint64_t atan_u = u - (u3 + 1) / 3 + u5 / 5;  // Q40 rad, < 2^32
+  constexpr uint64_t kStepsPerRadian = 683565276;     // round(2^32 / (2 pi))
   const uint32_t rest = static_cast<uint32_t>((atan_u * kStepsPerRadian + (uint64_t{1} << 39)) >> 40);
-  uint32_t angle = detail::kAtanBam[index] + rest;       // first octant
-  if (swapped) angle = (uint32_t{1} << 30) - angle;      // pi/2 - angle
-  if (x < 0) angle = (uint32_t{1} << 31) - angle;        // pi - angle
-  if (y < 0) angle = 0u - angle;                         // -angle
+  uint32_t angle = detail::kAtanBam[index] + rest;   // first octant
+  if (swapped) angle = (uint32_t{1} << 30) - angle;  // pi/2 - angle
+  if (x < 0) angle = (uint32_t{1} << 31) - angle;    // pi - angle
+  if (y < 0) angle = 0u - angle;                     // -angle
   return Angle{angle};
 }
 
@@ -163,8 +164,7 @@ template <int FracOut, class UnitOut, int FracIn, class UnitIn>
 constexpr Fixed<FracOut, UnitOut> reciprocal(Fixed<FracIn, UnitIn> v) {
   static_assert(FracIn + FracOut <= 62, "1 / v must fit the 64-bit numerator");
   if (v.raw == 0) return Fixed<FracOut, UnitOut>::from_raw(kInt32Max);
-  return Fixed<FracOut, UnitOut>::from_raw(
-      saturate_to_int32(divide_round(int64_t{1} << (FracIn + FracOut), v.raw)));
+  return Fixed<FracOut, UnitOut>::from_raw(saturate_to_int32(divide_round(int64_t{1} << (FracIn + FracOut), v.raw)));
 }
 
 }  // namespace headkit::fx

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The few float functions the freestanding layers need, without libm (shared/ links no C
 // library, which tests/golden/run_golden_qemu.sh checks with arm-none-eabi-nm -u).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The drive of each axis: a coreless DC micromotor with a planetary gearhead and a motor
 // encoder, of the class used in active camera heads. The numbers are the FAULHABER
 // 2342 S 024 CR data sheet (24 V winding) with a 26/1 gearhead and an IE2-512 encoder;
@@ -22,19 +23,19 @@ enum class Bridge : uint8_t {
 };
 
 struct GearmotorData {
-  float resistance_ohm = 0;            // terminal resistance
-  float inductance_H = 0;              // rotor inductance
-  float torque_constant_Nm_A = 0;      // = back-EMF constant in V s/rad
+  float resistance_ohm = 0;        // terminal resistance
+  float inductance_H = 0;          // rotor inductance
+  float torque_constant_Nm_A = 0;  // = back-EMF constant in V s/rad
   float rotor_inertia_kgm2 = 0;
-  float friction_Nm = 0;               // motor friction torque
-  float viscous_Nms = 0;               // motor speed-proportional friction
-  int32_t gear_ratio = 1;              // motor turns per joint turn
+  float friction_Nm = 0;   // motor friction torque
+  float viscous_Nms = 0;   // motor speed-proportional friction
+  int32_t gear_ratio = 1;  // motor turns per joint turn
   float gear_efficiency = 1;
   int32_t encoder_counts_per_rev = 0;  // quadrature counts per motor turn
   float supply_V = 0;
-  float current_limit_A = 0;           // the H-bridge's current limit, set for this axis
-  float load_inertia_kgm2 = 0;         // what the axis carries, about its own axis
-  float backlash_rad = 0;              // lost motion at the joint
+  float current_limit_A = 0;    // the H-bridge's current limit, set for this axis
+  float load_inertia_kgm2 = 0;  // what the axis carries, about its own axis
+  float backlash_rad = 0;       // lost motion at the joint
 };
 
 // 2342 S 024 CR: R 7.1 ohm, L 265 uH, kM 26.1 mNm/A (kE 2.73 mV/rpm), J 5.8 g cm^2,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head's geometry in fixed point: what the firmware computes, bit for bit the same on
 // the host (host/ compares it with its double-precision results). Report sections 6, 8,
 // 10 and 4, with the section 10 point taken relative to the tilt axis (docs/conventions.md).
@@ -38,16 +39,20 @@ struct HeadGeometry {
   Angle max_alt, max_az;  // the aiming range: |alt| <= max_alt, |az| <= max_az
 
   static constexpr HeadGeometry report() {
-    return {Millimetres::from_double(report::kNeckOffset_mm), Millimetres::from_double(report::kLeftOffset_mm),
-            Millimetres::from_double(report::kRightOffset_mm), Millimetres::from_double(report::kAltOffset_mm),
-            Millimetres::from_double(report::kAzOffset_mm),   Angle::quarter_turn(), Angle::quarter_turn()};
+    return {Millimetres::from_double(report::kNeckOffset_mm),
+            Millimetres::from_double(report::kLeftOffset_mm),
+            Millimetres::from_double(report::kRightOffset_mm),
+            Millimetres::from_double(report::kAltOffset_mm),
+            Millimetres::from_double(report::kAzOffset_mm),
+            Angle::quarter_turn(),
+            Angle::quarter_turn()};
   }
   constexpr Millimetres eye_offset(Eye eye) const { return eye == Eye::left ? left_offset : right_offset; }
 };
 
 struct Camera {
-  Pixels focal;       // f
-  Q30 aspect;         // s
+  Pixels focal;  // f
+  Q30 aspect;    // s
   Pixels centre_x, centre_y;
   // Steps of binary angle per Q16 pixel raw unit, in Q24, from the report's measured
   // small-angle constants CAM_X_P_D and CAM_Y_P_D.
@@ -61,9 +66,12 @@ struct Camera {
     return q24 - static_cast<double>(whole) >= 0.5 ? whole + 1 : whole;
   }
   static constexpr Camera report() {
-    return {Pixels::from_double(report::kFocal_px), Q30::from_double(report::kAspect),
-            Pixels::from_double(report::kCentreX_px), Pixels::from_double(report::kCentreY_px),
-            steps_per_raw_px_q24(report::kMeasuredPixelsPerDegX), steps_per_raw_px_q24(report::kMeasuredPixelsPerDegY)};
+    return {Pixels::from_double(report::kFocal_px),
+            Q30::from_double(report::kAspect),
+            Pixels::from_double(report::kCentreX_px),
+            Pixels::from_double(report::kCentreY_px),
+            steps_per_raw_px_q24(report::kMeasuredPixelsPerDegX),
+            steps_per_raw_px_q24(report::kMeasuredPixelsPerDegY)};
   }
 };
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // pi, once for the whole project: double for the host, float for the float control code
 // (so a float expression never promotes to double on a Cortex-M4F, whose FPU is single
 // precision). Freestanding.

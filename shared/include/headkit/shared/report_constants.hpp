@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The lab constants of Brown & Rimey's report (section 13), as the single source for the
 // firmware and the host. Freestanding: no library headers at all, so it builds for any
 // Cortex-M and natively. Lengths in mm, angles in degrees (as the report states them),
@@ -7,15 +8,15 @@
 namespace headkit::report {
 
 // 13.1 Head constants (mm).
-inline constexpr double kNeckOffset_mm = -149.2;   // pitch axis to tool axis
-inline constexpr double kLeftOffset_mm = -12.7;    // tool Z axis to left camera yaw axis
-inline constexpr double kRightOffset_mm = 152.4;   // tool Z axis to right camera yaw axis
-inline constexpr double kAltOffset_mm = -65.1;     // camera axis to pitch (altitude) axis
-inline constexpr double kAzOffset_mm = 34.9;       // nodal point to yaw (azimuth) axis
+inline constexpr double kNeckOffset_mm = -149.2;  // pitch axis to tool axis
+inline constexpr double kLeftOffset_mm = -12.7;   // tool Z axis to left camera yaw axis
+inline constexpr double kRightOffset_mm = 152.4;  // tool Z axis to right camera yaw axis
+inline constexpr double kAltOffset_mm = -65.1;    // camera axis to pitch (altitude) axis
+inline constexpr double kAzOffset_mm = 34.9;      // nodal point to yaw (azimuth) axis
 
 // 13.2 Camera constants.
-inline constexpr double kFocal_px = 980.5;         // effective focal length
-inline constexpr double kAspect = 1.289;           // pixel aspect ratio y/x (the report's s)
+inline constexpr double kFocal_px = 980.5;  // effective focal length
+inline constexpr double kAspect = 1.289;    // pixel aspect ratio y/x (the report's s)
 // The lab's 512-line digitizer puts the optical centre at pixel 255 on both axes.
 inline constexpr double kCentreX_px = 255.0;
 inline constexpr double kCentreY_px = 255.0;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Saturating integer helpers: where a fixed-point result can overflow its 32 bits it is
 // clamped to the nearest representable value instead of wrapping.
 #pragma once

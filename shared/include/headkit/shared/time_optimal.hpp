@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // How fast a rest-to-rest move can be: the bounds saccades are measured against.
 // Freestanding (no libm); reentrant, no allocation.
 #pragma once

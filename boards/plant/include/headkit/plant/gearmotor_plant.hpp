@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A simulated axis: a DC gearmotor driving a load through a gearbox with lost motion, as
 // the boards without real motors (the native simulator, the QEMU image) need it.
 //   electrical: L di/dt = V - R i - kE w_motor, the bridge clamping |i| to its limit;
@@ -30,7 +31,7 @@ class GearmotorPlant {
   void step(float dt_s, drive::Bridge mode, float duty);
 
   int32_t encoder_counts() const;
-  float load_angle_rad() const { return load_angle_; }       // what the camera sees
+  float load_angle_rad() const { return load_angle_; }  // what the camera sees
   float load_velocity_rad_s() const { return load_velocity_; }
   float motor_angle_at_joint_rad() const { return motor_angle_; }  // motor angle / gear ratio
   float current_A() const { return current_; }

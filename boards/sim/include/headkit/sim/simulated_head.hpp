@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The head in software: the control core on a Board whose motors are three plant models
 // and whose clock is simulated time. step() advances one control period: the plants move
 // under the bridge commands of the last tick, then the core ticks. Serial bytes go in
