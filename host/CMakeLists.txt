@@ -7,11 +7,13 @@ add_library(headkit_host
   src/device/clock_sync.cpp
   src/device/session.cpp
   src/device/config_keys.cpp
+  src/device/geometry_check.cpp
   src/device/late_target_watch.cpp
   src/device/stream_rate_governor.cpp
   src/device/governed_stream.cpp
   src/device/gaze_hold.cpp
   src/device/head_client.cpp
+  src/device/head_client_geometry.cpp
   src/device/bring_up.cpp
   src/device/device_text.cpp
   src/device/frame_dump.cpp

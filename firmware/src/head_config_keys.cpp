@@ -209,6 +209,7 @@ NakReason HeadController::set_config_value(uint16_t key, uint32_t value) {
       next_boot_loop_rate_hz_ = value;  // the rate every period is derived from: at the next boot
     } else {
       write_head_key(config_, static_cast<HeadKey>(key), value);
+      refresh_geometry_hash();
     }
     config_status_.unsaved_changes = 1;
     return NakReason{};
@@ -336,6 +337,20 @@ NakReason HeadController::command(const ConfigErase&) {
 
 NakReason HeadController::answer(const ConfigStatusRequest&, ConfigStatus& s) {
   s = config_status_;
+  return NakReason{};
+}
+
+GeometryReport HeadController::geometry_report() const {
+  GeometryReport r;
+  for (size_t i = 0; i < kGeometryKeyCount; ++i) r.values[i] = read_head_key(config_, kGeometryKeys[i]);
+  r.hash = protocol::geometry_hash(r.values);
+  return r;
+}
+
+void HeadController::refresh_geometry_hash() { geometry_hash_ = geometry_report().hash; }
+
+NakReason HeadController::answer(const GeometryRequest&, GeometryReport& r) {
+  r = geometry_report();
   return NakReason{};
 }
 

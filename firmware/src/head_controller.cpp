@@ -55,6 +55,7 @@ HeadController::HeadController(Board& board, const HeadConfig& config)
   // below is configured for.
   HeadConfig staged = config_;
   load_saved_configuration(staged);
+  refresh_geometry_hash();
   dt_s_ = 1.0f / static_cast<float>(config_.loop_rate_hz);
   supervisor_.configure(config_, board.now_us());
   for (int i = 0; i < kAxisCount; ++i) {
@@ -406,6 +407,12 @@ void HeadController::setpoint(const FixationTarget& t, uint32_t) {
   if (!alt.accepts_targets() || !az.accepts_targets()) return;
   if (!homed_[0] || !homed_[az_axis]) {
     report(FaultCode::target_unhomed, homed_[0] ? az_axis : 0, 0);
+    return;
+  }
+  if (t.geometry_hash != geometry_hash_) {
+    // The host found some other geometry agreeing with its own: centring the pixel by
+    // these constants would not be the move it computed.
+    report(FaultCode::geometry_mismatch, az_axis, static_cast<int32_t>(geometry_hash_));
     return;
   }
   const fx::Angle alt_now = fx::Angle{static_cast<uint32_t>(steps_of(observers_[0].position()))};

@@ -98,8 +98,8 @@ TEST(SupervisorAlone, EachFaultGetsTheStopThatDocsServoTableGivesIt) {
                       FaultCode::index_missing, FaultCode::homing_timeout}) {
     EXPECT_EQ(response_to(c), Response::brake_axis_stop_others) << protocol::fault_name(static_cast<uint8_t>(c));
   }
-  for (FaultCode c :
-       {FaultCode::target_rejected, FaultCode::target_late, FaultCode::overrun, FaultCode::target_unhomed}) {
+  for (FaultCode c : {FaultCode::target_rejected, FaultCode::target_late, FaultCode::overrun, FaultCode::target_unhomed,
+                      FaultCode::geometry_mismatch}) {
     EXPECT_EQ(response_to(c), Response::none) << protocol::fault_name(static_cast<uint8_t>(c));
   }
   // What an enable clears: every fault whose stop ends braked, and nothing else.

@@ -146,3 +146,23 @@ def test_a_port_that_cannot_be_opened_is_port_unavailable_a_device_error():
     for name in ["DeviceTimeout", "CommandRefused", "DeviceLost", "SessionTakenOver", "ProtocolError",
                  "DeviceFault", "LinkBehind", "PortUnavailable"]:
         assert issubclass(getattr(headkit, name), headkit.DeviceError), name
+
+
+def test_look_is_refused_until_the_heads_geometry_agrees_and_push_geometry_makes_it_agree(head):
+    head.enable()
+    head.home()  # it powered up somewhere between its stops
+    g = headkit.HeadGeometry()
+    g.left_offset_mm += 25.0
+    real = headkit.HeadConfig(g)
+    found = head.check_geometry(real)
+    assert found["agrees"] == (False, False)
+    assert [d["key"] for d in found["differences"]] == ["geometry.left_offset_mm"]
+    assert found["differences"][0]["host"] - found["differences"][0]["head"] == pytest.approx(25.0, abs=1e-4)
+    with pytest.raises(headkit.GeometryMismatch, match="geometry.left_offset_mm"):
+        head.look("left", 300.0, 200.0)
+    pushed = head.push_geometry(real)
+    assert pushed["agrees"] == (True, True) and pushed["differences"] == []
+    assert pushed["geometry_hash"] != found["geometry_hash"]
+    target = head.look("left", 300.0, 200.0)
+    done = head.wait_settled()
+    assert [a["position_rad"] for a in done["axes"]] == pytest.approx(list(target), abs=np.radians(0.05))

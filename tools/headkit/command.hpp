@@ -15,6 +15,7 @@ struct Context {
   bool json = false;
   std::string port;                // --port: the head's serial port or pty
   bool sim = false, qemu = false;  // --sim / --qemu: start a simulated head instead
+  std::string geometry_file;       // --geometry: the host's head geometry (host_geometry.hpp)
   bool device() const { return !port.empty() || sim || qemu; }
   // Prints the JSON document with --json, else the text.
   void emit(const Json& document, const std::string& text) const {

@@ -2,6 +2,7 @@
 #include "config_view.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "headkit/device/config_keys.hpp"
@@ -151,6 +152,19 @@ std::vector<std::pair<const ShownKey*, double>> read_all(device::HeadClient& hea
   for (const ShownKey& k : shown_keys())
     out.emplace_back(&k, head.config_get(device::config_key_name(*k.info)) * k.scale);
   return out;
+}
+
+Json read_key_value_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidArgument("cannot read " + path);
+  Json doc;
+  try {
+    doc = Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InvalidArgument(path + " is not JSON: " + e.what());
+  }
+  if (!doc.is_object()) throw InvalidArgument(path + ": not a JSON object of key -> value");
+  return doc;
 }
 
 Json config_object(const std::vector<std::pair<const ShownKey*, double>>& values) {

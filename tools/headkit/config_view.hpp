@@ -44,6 +44,10 @@ double parse_shown_value(const ShownKey& key, const std::string& text);
 // type and range: InvalidArgument naming the key, the value and what it takes.
 double si_value_of(const ShownKey& key, const Json& value);
 
+// A file of key -> value (config export's, a host geometry file): InvalidArgument naming
+// the path if it cannot be read, is not JSON or is not one JSON object.
+Json read_key_value_file(const std::string& path);
+
 // Every key as the head holds it now, shown: (key, shown value) in the table's order.
 std::vector<std::pair<const ShownKey*, double>> read_all(device::HeadClient& head);
 Json config_object(const std::vector<std::pair<const ShownKey*, double>>& values);

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "head_link.hpp"
 
+#include <iostream>
+
 #include "device_process.hpp"
 #include "headkit/error.hpp"
+#include "host_geometry.hpp"
 
 namespace headkit::cli {
 namespace {
@@ -32,7 +35,25 @@ std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t te
   // A simulator started for this one command powered up somewhere, and nobody else can
   // home it: it is homed here. A head on --port is homed by `headkit home`, once.
   if (started) head->home();
+  warn_unless_geometry_agrees(ctx, *head);
   return head;
+}
+
+void warn_unless_geometry_agrees(const Context& ctx, device::HeadClient& head) {
+  const HeadConfig host = host_geometry(ctx);
+  device::GeometryAgreement a;
+  try {
+    a = head.check_geometry(host);
+  } catch (const device::CommandRefused& e) {
+    if (e.reason() == protocol::NakReason::schema_mismatch) return;  // the head says so on every command
+    throw;
+  }
+  if (a.agrees(Eye::left) && a.agrees(Eye::right)) return;
+  std::cerr << "headkit: warning: the head's geometry differs from the host's" +
+                   std::string(ctx.geometry_file.empty() ? " (the report's)" : " (" + ctx.geometry_file + ")") + ": " +
+                   a.describe() +
+                   ". `look` is refused until they agree: `headkit config push-geometry` "
+                   "sends the host's\n";
 }
 
 std::string connected_head_description(const Context& ctx) {

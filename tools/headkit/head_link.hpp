@@ -15,6 +15,10 @@ namespace headkit::cli {
 
 // InvalidArgument naming --port / --sim / --qemu when the context names no head.
 std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz);
+// Compares the head's geometry with the host's (host_geometry.hpp), as connect_head()
+// does: a warning on stderr naming the keys that differ (nothing for a head of another
+// schema, which refuses the question; every command says so).
+void warn_unless_geometry_agrees(const Context& ctx, device::HeadClient& head);
 // What connect_head() talks to, in words (the simulator started, or the port).
 std::string connected_head_description(const Context& ctx);
 // The commands that move the head switch a disabled one on first.

@@ -99,6 +99,10 @@ int run(int argc, char** argv) {
   auto* port = app.add_option("--port", ctx.port, "the head's serial port or pseudo-terminal (device commands)");
   auto* sim = app.add_flag("--sim", ctx.sim, "device commands: start the simulated head (headkit-sim) and use it");
   auto* qemu = app.add_flag("--qemu", ctx.qemu, "device commands: start the Cortex-M4 image under QEMU and use it");
+  app.add_option("--geometry", ctx.geometry_file,
+                 "the host's head geometry and camera: a JSON file of geometry.* and camera.* keys (as `config "
+                 "export` names them); the report's values without it. Compared with the head's on connect; `look` "
+                 "needs them to agree, `config push-geometry` sends them");
   port->excludes(sim)->excludes(qemu);
   sim->excludes(qemu);
 

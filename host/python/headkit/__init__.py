@@ -22,6 +22,7 @@ from ._headkit import (  # noqa: F401  (the public API)
     DeviceError,
     DeviceFault,
     DeviceLost,
+    GeometryMismatch,
     DeviceTimeout,
     Error,
     HeadClient,

@@ -40,6 +40,29 @@ py::dict status_dict(const HeadStatus& st) {
   return d;
 }
 
+// A GeometryAgreement: whether each eye agrees, the head's hash, and each key that differs
+// (its unit's values: mm, rad, px; "eye" is None for a geometry key).
+py::dict agreement_dict(const device::GeometryAgreement& a) {
+  py::list differences;
+  auto add = [&differences](const device::GeometryDifference& d, py::object eye) {
+    py::dict one;
+    one["key"] = d.key;
+    one["head"] = d.head_value;
+    one["host"] = d.host_value;
+    one["eye"] = eye;
+    differences.append(one);
+  };
+  for (const auto& d : a.geometry) add(d, py::none());
+  for (const auto& d : a.camera[0]) add(d, py::str("left"));
+  for (const auto& d : a.camera[1]) add(d, py::str("right"));
+  py::dict d;
+  d["agrees"] = py::make_tuple(a.agrees(Eye::left), a.agrees(Eye::right));
+  d["geometry_hash"] = a.head_hash;
+  d["differences"] = differences;
+  d["text"] = a.describe();
+  return d;
+}
+
 py::dict recording_dict(const std::vector<device::TelemetrySample>& samples) {
   const auto n = static_cast<Eigen::Index>(samples.size());
   Array time({static_cast<py::ssize_t>(n)});
@@ -193,6 +216,31 @@ void bind_device(py::module_& m) {
           },
           py::arg("eye"), py::arg("x_px"), py::arg("y_px"),
           "centre a pixel in one eye; the target (alt, az_left, az_right), radians")
+      .def(
+          "check_geometry",
+          [](HeadClient& h, const HeadConfig& host) {
+            device::GeometryAgreement a;
+            {
+              py::gil_scoped_release u;
+              a = h.check_geometry(host);
+            }
+            return agreement_dict(a);
+          },
+          py::arg("head_config") = HeadConfig(),
+          "the head's geometry and camera against head_config's (the report's by default): agrees (left, right), "
+          "geometry_hash, differences [{key, head, host, eye}]; look() needs the eye to agree")
+      .def(
+          "push_geometry",
+          [](HeadClient& h, const HeadConfig& host) {
+            device::GeometryAgreement a;
+            {
+              py::gil_scoped_release u;
+              a = h.push_geometry(host);
+            }
+            return agreement_dict(a);
+          },
+          py::arg("head_config"),
+          "set the head's geometry and camera keys to head_config's (one camera for both eyes), then check again")
       .def(
           "track",
           [](HeadClient& h, const std::vector<double>& position, const std::vector<double>& velocity,

@@ -27,6 +27,7 @@ PYBIND11_MODULE(_headkit, m) {
   py::register_exception<headkit::device::ProtocolError>(m, "ProtocolError", device.ptr());
   py::register_exception<headkit::device::DeviceFault>(m, "DeviceFault", device.ptr());
   py::register_exception<headkit::device::LinkBehind>(m, "LinkBehind", device.ptr());
+  py::register_exception<headkit::device::GeometryMismatch>(m, "GeometryMismatch", device.ptr());
   headkit::python::bind_pose(m);
   headkit::python::bind_kinematics(m);
   headkit::python::bind_vision(m);

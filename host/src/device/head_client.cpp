@@ -110,7 +110,9 @@ std::string states_and_faults(const HeadStatus& st) {
 }
 
 // Codes that refuse one target rather than stop an axis: not an axis's fault.
-bool event_only(FaultCode c) { return c == FaultCode::target_rejected || c == FaultCode::target_late; }
+bool event_only(FaultCode c) {
+  return c == FaultCode::target_rejected || c == FaultCode::target_late || c == FaultCode::geometry_mismatch;
+}
 
 }  // namespace
 
@@ -207,6 +209,7 @@ void HeadClient::confirm_targets_taken() {
   session_->command(Ping{});  // what the firmware said of the target arrives before this ack
   const Session::FaultTally rejected = session_->fault_tally(FaultCode::target_rejected);
   std::lock_guard<std::mutex> lock(mutex_);
+  throw_if_geometry_refused();
   if (rejected.count == rejected_seen_) return;
   rejected_seen_ = rejected.count;
   throw CommandRefused("the head refused the target (" + std::to_string(deg_of_steps(rejected.last_detail)) +
@@ -281,6 +284,7 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
       throw DeviceTimeout(m.str());
     }
     seen = received_;
+    throw_if_geometry_refused();
     const TelemetrySample& s = latest_;
     if (s.received_host_us < target_sent_host_us_) continue;  // sent before the target left
     bool inside = true, holding = true, moving = false;
@@ -340,30 +344,6 @@ void HeadClient::remember_target(const AxisAngles_deg& target) {
   target_sent_host_us_ = static_cast<double>(session_->host_time_us());
 }
 
-AxisAngles_deg HeadClient::look(Eye eye, double x_px, double y_px) {
-  if (!std::isfinite(x_px) || !std::isfinite(y_px) || std::fabs(x_px) > 30000 || std::fabs(y_px) > 30000) {
-    throw InvalidArgument("pixel (" + std::to_string(x_px) + ", " + std::to_string(y_px) + ") is not a pixel");
-  }
-  const HeadStatus now = status();
-  const int az_axis = eye == Eye::left ? 1 : 2;
-  require_homed(now, static_cast<uint8_t>(1u | (1u << az_axis)));
-  fx::Angle alt, az;
-  const fx::Pixel pixel{fx::Pixels::from_double(x_px), fx::Pixels::from_double(y_px)};
-  fx::centre_pixel(fx::Camera::report(), fx::Angle::from_degrees(now.axes[0].position_deg),
-                   fx::Angle::from_degrees(now.axes[az_axis].position_deg), pixel, alt, az);
-  AxisAngles_deg target{now.axes[0].position_deg, now.axes[1].position_deg, now.axes[2].position_deg};
-  target[0] = alt.to_degrees();
-  target[az_axis] = az.to_degrees();
-  check_target(target);
-  FixationTarget f;
-  f.eye = eye == Eye::left ? 0 : 1;
-  f.pixel_x = pixel.x.raw;
-  f.pixel_y = pixel.y.raw;
-  remember_target(target);
-  session_->send_setpoint(f);
-  return target;
-}
-
 void HeadClient::track(const AxisAngles_deg& position, const AxisAngles_deg& velocity_dps, double at_host_us) {
   check_target(position);
   {
@@ -417,6 +397,10 @@ void HeadClient::config_set(const std::string& key, double value) {
   protocol::ConfigSet m;
   m.key = k.id;
   m.value = config_bits_of(k, value);
+  if (is_geometry_key(k)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    geometry_.checked = false;  // what look() goes by is to be compared again
+  }
   try {
     session_->command(m);
   } catch (const CommandRefused& e) {

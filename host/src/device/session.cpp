@@ -441,6 +441,7 @@ void Session::on_frame(const FrameHeader& h, const uint8_t* payload, std::size_t
     case ConfigValue::kId:
     case ConfigSaved::kId:
     case ConfigStatus::kId:
+    case GeometryReport::kId:
       replies_[h.message_id].assign(payload, payload + size);  // each precedes the ack of its request
       return;
     case AxisModelReport::kId: {
@@ -540,6 +541,8 @@ ConfigValue Session::request_config_value(uint16_t key) {
 ConfigSaved Session::save_config() { return request_reply<ConfigSaved>(ConfigSave{}); }
 
 ConfigStatus Session::request_config_status() { return request_reply<ConfigStatus>(ConfigStatusRequest{}); }
+
+GeometryReport Session::request_geometry() { return request_reply<GeometryReport>(GeometryRequest{}); }
 
 double Session::take_round_trip_excess_ms() {
   std::lock_guard<std::mutex> lock(mutex_);

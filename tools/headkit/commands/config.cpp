@@ -13,7 +13,8 @@ void add_config_command(CLI::App& app, Context& ctx) {
       "save keeps it across a restart");
   cmd->require_subcommand(1);
   for (auto* add : {add_config_show_command, add_config_get_command, add_config_set_command, add_config_save_command,
-                    add_config_erase_command, add_config_export_command, add_config_import_command}) {
+                    add_config_erase_command, add_config_export_command, add_config_import_command,
+                    add_config_push_geometry_command}) {
     add(*cmd, ctx);
   }
 }

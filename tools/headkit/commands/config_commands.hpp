@@ -20,6 +20,7 @@ void add_config_save_command(CLI::App& config, Context& ctx);
 void add_config_erase_command(CLI::App& config, Context& ctx);
 void add_config_export_command(CLI::App& config, Context& ctx);
 void add_config_import_command(CLI::App& config, Context& ctx);
+void add_config_push_geometry_command(CLI::App& config, Context& ctx);
 
 // A save's result (config save, tune --apply --save).
 Json saved_json(const protocol::ConfigSaved& s);

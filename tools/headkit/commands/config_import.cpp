@@ -3,7 +3,6 @@
 // whole file is checked against the table first (an unknown key, a wrong type, a value out
 // of range: an error naming the key, and nothing sent); if the head still refuses one,
 // the keys already set are put back as they were, and the error says so.
-#include <fstream>
 #include <sstream>
 
 #include "commands/config_commands.hpp"
@@ -55,15 +54,7 @@ void add_config_import_command(CLI::App& config, Context& ctx) {
                                     "writes one) on the head now, all or none; `config save` keeps them");
   cmd->add_option("file", *path, "the JSON file to read")->required();
   cmd->callback([&ctx, path] {
-    std::ifstream in(*path);
-    if (!in) throw InvalidArgument("cannot read " + *path);
-    Json doc;
-    try {
-      doc = Json::parse(in);
-    } catch (const Json::parse_error& e) {
-      throw InvalidArgument(*path + " is not JSON: " + e.what());
-    }
-    if (!doc.is_object()) throw InvalidArgument(*path + ": not a JSON object of key -> value");
+    const Json doc = read_key_value_file(*path);
     // The whole file against the table before the head is reached.
     std::vector<Setting> settings;
     for (const auto& [name, value] : doc.items()) {

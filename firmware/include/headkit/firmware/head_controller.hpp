@@ -90,6 +90,9 @@ class HeadController {
   const protocol::ConfigStatus& config_status() const { return config_status_; }
   // A key's value now (a next-boot key's: the value for the next boot); 0 for an unknown key.
   uint32_t config_value(uint16_t key) const;
+  // The geometry and camera in force as GeometryReport gives them, and their hash.
+  protocol::GeometryReport geometry_report() const;
+  uint32_t geometry_hash() const { return geometry_hash_; }
 
  private:
   // The endpoint's handler interface (headkit/protocol/firmware_endpoint.hpp): called only
@@ -117,6 +120,7 @@ class HeadController {
   NakReason answer(const protocol::ConfigGet& m, protocol::ConfigValue& v);
   NakReason answer(const protocol::ConfigSave& m, protocol::ConfigSaved& s);
   NakReason answer(const protocol::ConfigStatusRequest& m, protocol::ConfigStatus& s);
+  NakReason answer(const protocol::GeometryRequest& m, protocol::GeometryReport& r);
 
   // The checks the wire's Set* commands, ConfigSet and the boot load share (the
   // board's configuration, config_, is the ceiling): gains against the drive model and the
@@ -139,6 +143,8 @@ class HeadController {
   // At construction: the newest record into config_ and the staged axes (the counts in
   // config_status_); returns the axes' running values for configure.
   void load_saved_configuration(HeadConfig& staged);
+  // geometry_hash_ from config_'s geometry and camera: after anything writes them.
+  void refresh_geometry_hash();
   void after_flash_operation();
 
   struct Transmit {
@@ -174,6 +180,7 @@ class HeadController {
   ConfigStore store_;
   protocol::ConfigStatus config_status_;
   uint32_t next_boot_loop_rate_hz_ = 0;  // the loop rate key: taken at the next boot
+  uint32_t geometry_hash_ = 0;           // of config_'s geometry and camera (pixel targets carry it)
   uint32_t flash_stalls_ = 0;
   bool skip_tick_timing_ = false;  // the next tick's duration is not counted (after a flash stall)
   float dt_s_ = 0;

@@ -47,6 +47,7 @@ constexpr Response response_to(FaultCode code) {
     case FaultCode::index_missing:
     case FaultCode::homing_timeout: return Response::brake_axis_stop_others;
     case FaultCode::target_unhomed:
+    case FaultCode::geometry_mismatch:
     case FaultCode::target_rejected:
     case FaultCode::target_late:
     case FaultCode::overrun: return Response::none;

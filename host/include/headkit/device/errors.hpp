@@ -66,6 +66,16 @@ class CommandRefused : public DeviceError {
   protocol::NakReason reason_;
 };
 
+// The head's geometry or camera is not the host's (GeometryAgreement::describe names
+// each key): pixel fixation (look) is refused until they agree, by a push of the host's
+// (HeadClient::push_geometry, `headkit config push-geometry`) or the host taking the
+// head's. Thrown before anything is sent, or when the head itself refused a pixel target
+// sent for a geometry it no longer has.
+class GeometryMismatch : public DeviceError {
+ public:
+  using DeviceError::DeviceError;
+};
+
 // No answer within the timeout, retransmissions included.
 class DeviceTimeout : public DeviceError {
  public:

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "headkit/device/errors.hpp"
+#include "headkit/device/geometry_check.hpp"
 #include "headkit/device/late_target_watch.hpp"
 #include "headkit/device/session.hpp"
 #include "headkit/head_geometry.hpp"
@@ -139,9 +140,26 @@ class HeadClient {
     return targets_resent_;
   }
   // Centres pixel (x_hat, y_hat) in one eye: the firmware turns it into angles with the
-  // shared fixed-point code (fixation_target). wait_settled() then waits for the angles
-  // the same code gives from the position this call saw; returns those angles.
+  // shared fixed-point code (fixation_target) and its own camera constants. wait_settled()
+  // then waits for the angles the same code gives from the position this call saw;
+  // returns those angles. GeometryMismatch (naming the keys) unless the head's geometry
+  // and that eye's camera agree with the host's (check_geometry; the report's defaults
+  // if it was never called); wait_settled() throws it when the head refused the target
+  // for a geometry changed since the check.
   AxisAngles_deg look(Eye eye, double x_px, double y_px);
+
+  // The head's geometry and camera (one for both eyes) against `host`'s: fetched, compared
+  // key by key, and kept as what look() goes by. A mismatch is no error here: the result
+  // names each key that differs (GeometryAgreement::describe), for the caller to warn.
+  GeometryAgreement check_geometry(const HeadConfig& host = HeadConfig());
+  // The last check's result (checked = false before one, or after this client set a
+  // geometry or camera key).
+  GeometryAgreement geometry_agreement() const;
+  // Sets the head's geometry and camera keys to `host`'s (live: config_save keeps them),
+  // then checks again and returns that check, which agrees unless the head refused a value
+  // (CommandRefused naming it). InvalidArgument, nothing sent, if host's two cameras
+  // differ (the head holds one camera for both eyes) or a value is beyond its key's range.
+  GeometryAgreement push_geometry(const HeadConfig& host);
   // A pursuit target: where the axes are at host time `at_host_us` and how fast they move.
   void track(const AxisAngles_deg& position, const AxisAngles_deg& velocity_dps, double at_host_us);
 
@@ -182,6 +200,9 @@ class HeadClient {
   // DeviceFault naming the first axis of the mask not homed in `st`.
   void require_homed(const HeadStatus& st, uint8_t axis_mask) const;
   void remember_target(const AxisAngles_deg& target);
+  // GeometryMismatch if the head refused a pixel target for its geometry since look()
+  // sent it (the check forgotten). Call with mutex_ held.
+  void throw_if_geometry_refused();
   HeadStatus status_of(const TelemetrySample& s) const;
   // A DeviceFault for this status: `what`, each axis's state and the faults the firmware
   // reported for it, the head's fault flags.
@@ -196,7 +217,10 @@ class HeadClient {
   bool recording_ = false;
   std::vector<TelemetrySample> recorded_;
   AxisAngles_deg target_deg_{};
-  uint32_t rejected_seen_ = 0;  // target_rejected reports already accounted for
+  uint32_t rejected_seen_ = 0;          // target_rejected reports already accounted for
+  GeometryAgreement geometry_;          // the head's geometry against host_geometry_
+  HeadConfig host_geometry_;            // the host's, as last checked (the report's until then)
+  uint32_t geometry_refused_seen_ = 0;  // geometry_mismatch reports already accounted for
   double target_sent_host_us_ = 0;
   uint32_t targets_resent_ = 0;                       // by wait_settled, to a head that never took its target
   static constexpr double kTargetResend_us = 200000;  // a head that has a target moves within a frame or two

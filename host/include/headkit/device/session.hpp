@@ -113,6 +113,8 @@ class Session {
   protocol::ConfigValue request_config_value(uint16_t key);
   protocol::ConfigSaved save_config();
   protocol::ConfigStatus request_config_status();
+  // The geometry and camera the head's pixel fixation runs on, and their hash.
+  protocol::GeometryReport request_geometry();
   // Runs a bring-up pulse and waits (at most `timeout` after the ack) for the PulseReport
   // that ends it. Throws CommandRefused (the firmware's nak: not_disabled, out_of_range,
   // ...), DeviceTimeout if no report came, DeviceLost.

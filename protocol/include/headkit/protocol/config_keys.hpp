@@ -17,6 +17,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "headkit/protocol/crc32c.hpp"
 #include "headkit/protocol/head_state.hpp"
 #include "headkit/protocol/wire.hpp"
 
@@ -189,6 +190,49 @@ constexpr bool config_value_in_range(const ConfigKeyInfo& k, uint32_t bits) {
     case ConfigType::boolean: return bits == 0 || bits == 1;
   }
   return false;
+}
+
+// The head's geometry and camera: the keys the firmware's pixel fixation (and its
+// fixed-point head geometry) runs on, in the order of their hash and of GeometryReport.
+inline constexpr HeadKey kGeometryKeys[] = {
+    HeadKey::geometry_neck_offset_mm,     HeadKey::geometry_left_offset_mm, HeadKey::geometry_right_offset_mm,
+    HeadKey::geometry_alt_offset_mm,      HeadKey::geometry_az_offset_mm,   HeadKey::geometry_max_alt_rad,
+    HeadKey::geometry_max_az_rad,         HeadKey::camera_focal_px,         HeadKey::camera_aspect,
+    HeadKey::camera_centre_x_px,          HeadKey::camera_centre_y_px,      HeadKey::camera_measured_px_per_deg_x,
+    HeadKey::camera_measured_px_per_deg_y};
+inline constexpr size_t kGeometryKeyCount = sizeof kGeometryKeys / sizeof kGeometryKeys[0];
+
+namespace detail {
+constexpr bool same_text(const char* a, const char* b) {
+  while (*a != 0 && *a == *b) ++a, ++b;
+  return *a == *b;
+}
+}  // namespace detail
+
+constexpr bool geometry_keys_are_every_geometry_and_camera_key() {
+  size_t in_groups = 0;
+  for (const ConfigKeyInfo& k : kConfigKeyTable.keys) {
+    if (!detail::same_text(k.group, "geometry") && !detail::same_text(k.group, "camera")) continue;
+    ++in_groups;
+    bool listed = false;
+    for (HeadKey g : kGeometryKeys) listed = listed || static_cast<uint16_t>(g) == k.id;
+    if (!listed) return false;
+  }
+  return in_groups == kGeometryKeyCount;
+}
+static_assert(geometry_keys_are_every_geometry_and_camera_key(),
+              "kGeometryKeys lists each key of the geometry and camera groups once");
+
+// The geometry's identity: CRC-32C of the keys' 32-bit values (as the controller reads
+// them back, each little-endian) in kGeometryKeys' order. Equal hashes: the same values
+// bit for bit; the host takes the head's hash once it has checked the values agree
+// with its own (host/device/geometry_check.hpp) and sends it with every pixel target.
+constexpr uint32_t geometry_hash(const uint32_t (&bits)[kGeometryKeyCount]) {
+  uint8_t bytes[kGeometryKeyCount * 4] = {};
+  for (size_t i = 0; i < kGeometryKeyCount; ++i) {
+    for (size_t b = 0; b < 4; ++b) bytes[i * 4 + b] = static_cast<uint8_t>(bits[i] >> (8 * b));
+  }
+  return crc32c(bytes, sizeof bytes);
 }
 
 // One key into the schema hash: its id, name, type, unit, range and when it applies.

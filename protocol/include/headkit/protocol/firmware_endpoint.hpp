@@ -16,7 +16,8 @@
 //   NakReason answer(const Q&, A&)                 a command answered with a reply before
 //                                                  its ack: ConfigGet -> ConfigValue,
 //                                                  ConfigSave -> ConfigSaved,
-//                                                  ConfigStatusRequest -> ConfigStatus
+//                                                  ConfigStatusRequest -> ConfigStatus,
+//                                                  GeometryRequest -> GeometryReport
 // The endpoint calls these from on_byte (the board's receive path) only; a board cannot
 // reach them (HeadController keeps them private and befriends the endpoint).
 #pragma once
@@ -204,6 +205,10 @@ class FirmwareEndpoint {
   NakReason execute(const ConfigStatusRequest& m) {
     ConfigStatus s;
     return answer(m, s);
+  }
+  NakReason execute(const GeometryRequest& m) {
+    GeometryReport r;
+    return answer(m, r);
   }
   // What only takes motion away is obeyed from anyone on the wire: a host of another
   // schema (an older or newer headkit) can always stop the head.

@@ -43,7 +43,8 @@ inline constexpr const char* kAxisNames[] = {"alt", "az_left", "az_right"};
   X(unexpected_stop, 11)     /* homing met a stop where its method expects none */                           \
   X(index_missing, 12)       /* homing passed the switch and more than a motor turn without an index */      \
   X(homing_timeout, 13)      /* homing not done in its time; detail: the step it was in */                   \
-  X(target_unhomed, 14)      /* a position target for an axis not yet homed was refused (event) */
+  X(target_unhomed, 14)      /* a position target for an axis not yet homed was refused (event) */           \
+  X(geometry_mismatch, 15)   /* a pixel target sent for another geometry than the head's was refused (event) */
 
 // Why the controller last started: the MCU's reset flags, read once at boot and cleared
 // (Stats::reset_cause). Where several flags are set, the board reports the most telling

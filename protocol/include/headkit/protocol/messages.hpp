@@ -108,15 +108,22 @@ struct AxisTargets {
   constexpr bool valid() const { return (flags & ~(kHasVelocity | kHasApplyTime)) == 0; }
 };
 
+// Centre a pixel in one eye by the head's own camera constants. The geometry hash is the
+// head's (GeometryReport) as the host last found it agreeing with its own: a head whose
+// geometry is another (changed since, by anyone) refuses the target with the event
+// geometry_mismatch (detail: its hash) rather than centre the pixel by constants the
+// host did not compute it with.
 struct FixationTarget {
   HEADKIT_MESSAGE(0x11, "fixation_target", setpoint)
   uint8_t eye = 0;  // 0 left, 1 right
   int32_t pixel_x = 0, pixel_y = 0;
+  uint32_t geometry_hash = 0;
   template <class S, class V>
   static constexpr void fields(S& s, V& v) {
     v.field("eye", s.eye);
     v.field("pixel_x", s.pixel_x);
     v.field("pixel_y", s.pixel_y);
+    v.field("geometry_hash", s.geometry_hash);
   }
   constexpr bool valid() const { return eye <= 1; }
 };
@@ -454,6 +461,16 @@ struct ConfigStatusRequest {
   constexpr bool valid() const { return true; }
 };
 
+// The head's geometry and camera as the controller runs them: answered with a
+// GeometryReport. The handshake's second half: Identify is frozen (below), so the
+// geometry's hash travels here.
+struct GeometryRequest {
+  HEADKIT_MESSAGE(0x37, "geometry_request", command)
+  template <class S, class V>
+  static constexpr void fields(S&, V&) {}
+  constexpr bool valid() const { return true; }
+};
+
 struct ConfigValue {
   HEADKIT_MESSAGE(0x46, "config_value", reply)
   uint16_t key = 0;
@@ -484,6 +501,21 @@ struct ConfigSaved {
     v.field("words_programmed", s.words_programmed);
   }
   constexpr bool valid() const { return sector < 2; }
+};
+
+// The values of kGeometryKeys (config_keys.hpp), in its order, as the keys' 32 bits
+// (ConfigGet would read each the same), and their geometry_hash.
+struct GeometryReport {
+  HEADKIT_MESSAGE(0x49, "geometry_report", reply)
+  uint32_t hash = 0;
+  uint32_t values[kGeometryKeyCount] = {};
+  template <class S, class V>
+  static constexpr void fields(S& s, V& v) {
+    v.field("hash", s.hash);
+    v.field("values", s.values);
+  }
+  // The hash is of these values: a report that does not add up is refused on decode.
+  constexpr bool valid() const { return hash == geometry_hash(values); }
 };
 
 // Where the running configuration came from at boot.
@@ -740,11 +772,12 @@ struct DebugText {
 
 template <class... M>
 struct MessageList {};
-using AllMessages = MessageList<
-    IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, SetTrajectory, Enable, Disable, EStop,
-    TelemetryRequest, StatsRequest, SchemaRequest, Ping, AxisModelRequest, OpenLoopPulse, SetWiring, Home, ConfigGet,
-    ConfigSet, ConfigSave, ConfigErase, ConfigStatusRequest, Ack, Nak, Telemetry, Stats, SchemaReport, AxisModelReport,
-    PulseReport, HomeReport, ConfigValue, ConfigSaved, ConfigStatus, FaultReport, DebugText>;
+using AllMessages =
+    MessageList<IdentifyRequest, Identify, AxisTargets, FixationTarget, SetLimits, SetGains, SetTrajectory, Enable,
+                Disable, EStop, TelemetryRequest, StatsRequest, SchemaRequest, Ping, AxisModelRequest, OpenLoopPulse,
+                SetWiring, Home, ConfigGet, ConfigSet, ConfigSave, ConfigErase, ConfigStatusRequest, GeometryRequest,
+                Ack, Nak, Telemetry, Stats, SchemaReport, AxisModelReport, PulseReport, HomeReport, ConfigValue,
+                ConfigSaved, ConfigStatus, GeometryReport, FaultReport, DebugText>;
 
 // How many messages the schema has.
 template <class... M>

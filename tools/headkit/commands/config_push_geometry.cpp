@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// config push-geometry [--save]: the host's head geometry and camera (--geometry FILE, or
+// the report's) set on the head, so that its pixel fixation (look) agrees with the host.
+#include "commands/config_commands.hpp"
+#include "head_link.hpp"
+#include "host_geometry.hpp"
+
+namespace headkit::cli {
+namespace {
+
+struct PushResult {
+  std::string source;
+  device::GeometryAgreement agreement;
+  bool saved = false;
+  protocol::ConfigSaved save;
+};
+
+std::string hex(uint32_t v) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%08x", v);
+  return text;
+}
+
+Json to_json(const PushResult& r) {
+  Json doc = {{"source", r.source},
+              {"keys", protocol::kGeometryKeyCount},
+              {"geometry_hash", hex(r.agreement.head_hash)},
+              {"agrees", r.agreement.agrees(Eye::left) && r.agreement.agrees(Eye::right)}};
+  if (r.saved) doc["saved"] = saved_json(r.save);
+  return doc;
+}
+
+std::string to_text(const PushResult& r) {
+  std::string text = "pushed " + std::to_string(protocol::kGeometryKeyCount) + " geometry and camera keys from " +
+                     r.source + "; the head's geometry hash is now " + hex(r.agreement.head_hash) + "\n";
+  return text + (r.saved ? saved_text(r.save) : "not saved: they last until the head restarts (--save keeps them)\n");
+}
+
+}  // namespace
+
+void add_config_push_geometry_command(CLI::App& config, Context& ctx) {
+  auto save = std::make_shared<bool>(false);
+  auto* cmd = config.add_subcommand("push-geometry",
+                                    "set the head's geometry and camera keys to the host's (--geometry FILE, or the "
+                                    "report's values), so that `look` agrees with the host");
+  cmd->add_flag("--save", *save, "then write the configuration to the head's flash (every axis disabled first)");
+  cmd->callback([&ctx, save] {
+    const HeadConfig host = host_geometry(ctx);
+    auto head = connect_head(ctx, kConfigTelemetry_hz);
+    PushResult r;
+    r.source = ctx.geometry_file.empty() ? "the report's values" : ctx.geometry_file;
+    r.agreement = head->push_geometry(host);
+    if (!r.agreement.agrees(Eye::left) || !r.agreement.agrees(Eye::right)) {
+      throw Error("the head took the keys but still differs: " + r.agreement.describe());
+    }
+    if (*save) {
+      r.save = head->config_save();
+      r.saved = true;
+    }
+    ctx.print(r);
+  });
+}
+
+}  // namespace headkit::cli
