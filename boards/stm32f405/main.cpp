@@ -8,11 +8,10 @@
 int main() {
   using namespace headkit;
   static stm32::HeadBoard board;
-  // Not yet homing: the board reads its index and switch inputs (head_board.cpp, tested on
-  // the fake register file), but the emulator's plant has neither yet, so this image still
-  // trusts the position at power-up (docs/stm32f405.md, "Homing: not yet on this image").
-  // On a real head that makes the soft limits relative to wherever it powered up.
-  firmware::HeadConfig config = firmware::with_absolute_encoders(firmware::default_head_config("stm32f405"));
+  // The encoders are incremental: the image boots unhomed and refuses position targets
+  // until a Home command has found each axis's switch edge and index (docs/servo.md,
+  // "Homing"; the inputs in docs/stm32f405.md, "Homing inputs").
+  firmware::HeadConfig config = firmware::default_head_config("stm32f405");
   // A board nobody has brought up: until `headkit bringup` confirms each axis's motor and
   // encoder direction, no loop closes (enable: wiring_unconfirmed). Kept in RAM for now:
   // every reset asks again, until the configuration is stored on the board.

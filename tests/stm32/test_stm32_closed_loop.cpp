@@ -3,7 +3,8 @@
 // with protocol/'s codec, as the host's session builds them) go through the modelled
 // USART1 receiver and DMA at 921,600 baud and are answered; the PWM compare registers and
 // the direction and enable pins drive the three plant models; the plants drive the encoder
-// timers; and every axis settles where the host asked.
+// timers, their index captures and the home switches; and once homed every axis settles
+// where the host asked.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,14 +40,18 @@ TEST(Stm32ClosedLoop, IdentifyIsAnsweredOverTheModelledUsartAndDma) {
   EXPECT_EQ(host.identify->loop_rate_hz, 10000u);
 }
 
-TEST(Stm32ClosedLoop, EnableAndASaccadeAreAnsweredAndEveryAxisSettlesWhereTheHostAsked) {
+// From a random power-up angle: enabled and homed (the encoders are incremental), then a
+// saccade.
+TEST(Stm32ClosedLoop, AfterHomingASaccadeIsAnsweredAndEveryAxisSettlesWhereTheHostAsked) {
   HEADKIT_STM32_IMAGE_OR_SKIP(image);
   auto rng = headkit::test::make_rng(23);
   for (int trial = 0; trial < 3; ++trial) {
-    Machine m(*image);
+    Scenario s;
+    s.start_seed = rng();
+    Machine m(*image, s);
     HostLink host(m);
     std::string why;
-    ASSERT_TRUE(start_session(m, host, &why)) << why;
+    ASSERT_TRUE(start_homed_session(m, host, &why)) << why;
     const double target[3] = {headkit::test::uniform(rng, -20, 20), headkit::test::uniform(rng, -20, 20),
                               headkit::test::uniform(rng, -20, 20)};
     send_saccade(host, target);
@@ -90,7 +95,9 @@ TEST(Stm32ClosedLoop, ANewBoardRefusesToCloseALoopUntilItsWiringIsConfirmed) {
 TEST(Stm32ClosedLoop, ABringUpPulseShowsWhichWayTheEncoderCountsAndEndsAtRest) {
   HEADKIT_STM32_IMAGE_OR_SKIP(image);
   for (int axis = 0; axis < kAxes; ++axis) {
-    Machine m(*image);
+    Scenario s;
+    s.start_deg = {{-10.0, 10.0, -10.0}};  // the pulse's travel clear of the stops
+    Machine m(*image, s);
     HostLink host(m);
     ASSERT_TRUE(boot_to_first_tick(m).has_value());
     ASSERT_TRUE(host.handshake());
@@ -143,7 +150,7 @@ TEST(Stm32ClosedLoop, TelemetryReportsThePositionsTheEncodersCounted) {
   Machine m(*image);
   HostLink host(m);
   std::string why;
-  ASSERT_TRUE(start_session(m, host, &why)) << why;
+  ASSERT_TRUE(start_homed_session(m, host, &why)) << why;
   protocol::TelemetryRequest t;
   t.rate_hz = 500;
   ASSERT_TRUE(host.call(t));

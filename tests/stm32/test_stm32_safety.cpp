@@ -223,7 +223,7 @@ TEST(Stm32Safety, ADirectionReversalNeverRunsTheOldDutyTheOtherWay) {
   Machine m(*image);
   HostLink host(m);
   std::string why;
-  ASSERT_TRUE(start_session(m, host, &why)) << why;
+  ASSERT_TRUE(start_homed_session(m, host, &why)) << why;
   double sign = 1;
   for (int i = 0; i < 12; ++i, sign = -sign) {
     const double amplitude = headkit::test::uniform(rng, 2, 15);

@@ -58,6 +58,7 @@ bool Gpio::read(uint32_t offset, uint32_t& value) {
     case kIdr: {
       // The input data register samples the pins, whatever drives them (RM0090 8.3.10:
       // an alternate-function pin's IDR still reads the pin). A PWM pin reads its level now.
+      soc().sample_inputs();
       value = 0;
       for (int pin = 0; pin < kPinsPerPort; ++pin) {
         const PinState s = state_[static_cast<size_t>(pin)];

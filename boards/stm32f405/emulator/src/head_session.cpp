@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "stm32emu/head_session.hpp"
 
+#include <algorithm>
+
+#include "headkit/protocol/head_state.hpp"
 #include "headkit/protocol/units.hpp"
 
 namespace headkit::stm32emu {
@@ -47,6 +50,51 @@ bool start_session(Machine& m, HostLink& host, std::string* why) {
   return true;
 }
 
+bool home_all(Machine& m, HostLink& host, std::string* why, uint8_t axis_mask) {
+  protocol::Home h;
+  h.axis_mask = axis_mask;
+  host.homings.clear();
+  if (!host.call(h)) {
+    if (why != nullptr) *why = "home was not acknowledged";
+    return false;
+  }
+  constexpr double kKeepalive_s = 0.1;  // the host's keepalive (the firmware's watchdog: 250 ms)
+  const auto expected = static_cast<size_t>(__builtin_popcount(axis_mask));
+  const auto all_reported = [&] {
+    host.poll();
+    const bool failed = std::any_of(host.homings.begin(), host.homings.end(),
+                                    [](const protocol::HomeReport& r) { return !r.homed(); });
+    return failed || host.homings.size() >= expected;
+  };
+  for (double waited = 0; waited < kHomeTimeout_s && !all_reported(); waited += kKeepalive_s) {
+    host.send_command(protocol::Ping{});
+    const RunResult r = m.run_until(all_reported, kKeepalive_s);
+    if (!r.ok()) {
+      if (why != nullptr) *why = "while homing: " + r.error;
+      return false;
+    }
+  }
+  if (!all_reported()) {
+    if (why != nullptr) *why = "not every axis reported its homing within " + std::to_string(kHomeTimeout_s) + " s";
+    return false;
+  }
+  for (const protocol::HomeReport& r : host.homings) {
+    if (r.homed()) continue;
+    if (why != nullptr) {
+      *why = "axis " + std::to_string(r.axis) + " failed to home in step " + protocol::homing_step_name(r.step) +
+             ": " + protocol::fault_name(r.fault);
+    }
+    return false;
+  }
+  const RunResult r = m.run_for(kHomedStop_s);
+  if (!r.ok() && why != nullptr) *why = "after homing: " + r.error;
+  return r.ok();
+}
+
+bool start_homed_session(Machine& m, HostLink& host, std::string* why) {
+  return start_session(m, host, why) && home_all(m, host, why);
+}
+
 void send_saccade(HostLink& host, const double (&angles_deg)[3]) {
   protocol::AxisTargets t;
   for (int a = 0; a < kAxes; ++a) t.angle[a] = protocol::steps_of_deg(angles_deg[a]);
@@ -65,7 +113,7 @@ bool run_until_all_driven(Machine& m, double timeout_s) {
 }
 
 bool drive_all_bridges(Machine& m, HostLink& host, std::string* why) {
-  if (!start_session(m, host, why)) return false;
+  if (!start_homed_session(m, host, why)) return false;
   send_saccade(host, kTestSaccade_deg);
   constexpr double kDriveTimeout_s = 0.02;
   if (!run_until_all_driven(m, kDriveTimeout_s)) {

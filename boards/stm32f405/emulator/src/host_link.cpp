@@ -29,6 +29,9 @@ void HostLink::poll() {
     } else if (id == PulseReport::kId) {
       PulseReport r;
       if (decode_payload(p, n, r) == DecodeError::none) pulses.push_back(r);
+    } else if (id == HomeReport::kId) {
+      HomeReport r;
+      if (decode_payload(p, n, r) == DecodeError::none) homings.push_back(r);
     } else if (id == Stats::kId) {
       Stats s;
       if (decode_payload(p, n, s) == DecodeError::none) stats = s;

@@ -26,9 +26,9 @@ TimerWiring advanced(int n, int up, int brk, int cc, int trg, uint32_t freeze, S
                      Signal bk) {
   return {TimerKind::advanced, n, true, k16Bits, up, brk, cc, trg, freeze, {c1, c2, c3, Signal::none}, bk};
 }
-TimerWiring general(int n, uint32_t bits, int irq, uint32_t freeze, Signal c1, Signal c2) {
-  return {TimerKind::general, n, false, bits, irq, kNoIrq, kNoIrq, kNoIrq, freeze, {c1, c2, Signal::none, Signal::none},
-          Signal::none};
+TimerWiring general(int n, uint32_t bits, int irq, uint32_t freeze, Signal c1, Signal c2, Signal c3 = Signal::none,
+                    Signal c4 = Signal::none) {
+  return {TimerKind::general, n, false, bits, irq, kNoIrq, kNoIrq, kNoIrq, freeze, {c1, c2, c3, c4}, Signal::none};
 }
 TimerWiring basic(int n, int irq, uint32_t freeze) {
   return {TimerKind::basic, n, false, k16Bits, irq, kNoIrq, kNoIrq, kNoIrq, freeze, {}, Signal::none};
@@ -50,11 +50,12 @@ Soc::Soc(const Scenario& s, Memories memories)
            advanced(kTim1, kIrqTim1Up, kIrqTim1Brk, kIrqTim1Cc, kIrqTim1TrgCom, dbgmcu::kTim1Stop, Signal::tim1_ch1,
                     Signal::tim1_ch2, Signal::tim1_ch3, Signal::tim1_bkin)),
       tim2("TIM2", kTim2Base, {ClockBus::apb1, rcc::kTim2En},
-           general(kTim2, k32Bits, kIrqTim2, dbgmcu::kTim2Stop, Signal::tim2_ch1, Signal::tim2_ch2)),
+           general(kTim2, k32Bits, kIrqTim2, dbgmcu::kTim2Stop, Signal::tim2_ch1, Signal::tim2_ch2, Signal::tim2_ch3)),
       tim3("TIM3", kTim3Base, {ClockBus::apb1, rcc::kTim3En},
-           general(kTim3, k16Bits, kIrqTim3, dbgmcu::kTim3Stop, Signal::tim3_ch1, Signal::tim3_ch2)),
+           general(kTim3, k16Bits, kIrqTim3, dbgmcu::kTim3Stop, Signal::tim3_ch1, Signal::tim3_ch2, Signal::none,
+                   Signal::tim3_ch4)),
       tim4("TIM4", kTim4Base, {ClockBus::apb1, rcc::kTim4En},
-           general(kTim4, k16Bits, kIrqTim4, dbgmcu::kTim4Stop, Signal::tim4_ch1, Signal::tim4_ch2)),
+           general(kTim4, k16Bits, kIrqTim4, dbgmcu::kTim4Stop, Signal::tim4_ch1, Signal::tim4_ch2, Signal::tim4_ch3)),
       tim5("TIM5", kTim5Base, {ClockBus::apb1, rcc::kTim5En},
            general(kTim5, k32Bits, kIrqTim5, dbgmcu::kTim5Stop, Signal::none, Signal::none)),
       tim6("TIM6", kTim6Base, {ClockBus::apb1, rcc::kTim6En}, basic(kTim6, kIrqTim6Dac, dbgmcu::kTim6Stop)),
@@ -359,6 +360,15 @@ bool Soc::dma_request_active(DmaRequest r) const {
 
 std::optional<int64_t> Soc::encoder_position(const Timer& t) {
   return wiring.encoder_position(t.wiring().ch_signal[0], t.wiring().ch_signal[1], now_fs());
+}
+
+std::optional<IndexEdges> Soc::index_edges(const Timer& t, Signal capture) {
+  return wiring.index_edges(capture, t.wiring().ch_signal[0], t.wiring().ch_signal[1], now_fs());
+}
+
+void Soc::sample_inputs() {
+  wiring.advance(now_fs());
+  if (wiring.take_inputs_changed()) refresh_pins();
 }
 
 Timer* Soc::timer_by_number(int n) {

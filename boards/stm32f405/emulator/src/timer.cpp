@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "stm32emu/timer.hpp"
 
+#include <string>
+
 #include "stm32emu/soc.hpp"
 
 namespace headkit::stm32emu {
@@ -40,6 +42,7 @@ Timer::Timer(const char* name, uint32_t base, ClockGate gate, const TimerWiring&
 uint32_t Timer::counter_mask() const { return wiring_.counter_bits == kWordBits ? kAllOnes : kCounter16Mask; }
 
 void Timer::reset() {
+  for (int ch = 0; ch < kChannels; ++ch) edges_known_[ch] = false;
   cr1_ = cr2_ = smcr_ = dier_ = sr_ = ccer_ = psc_ = rcr_ = bdtr_ = dcr_ = or_ = 0;
   ccmr_[0] = ccmr_[1] = 0;
   for (int ch = 0; ch < kChannels; ++ch) ccr_[ch] = ccr_active_[ch] = 0;
@@ -142,15 +145,7 @@ uint32_t Timer::counter_now(uint64_t now_fs) {
     const bool inputs = kCcS.get(channel_byte(ccmr_, 0)) == kCcsInput && kCcS.get(channel_byte(ccmr_, 1)) == kCcsInput;
     const auto position = soc().encoder_position(*this);
     if (!running() || !encoder_based_ || !inputs || !position) return cnt_;
-    int64_t delta = *position - encoder_base_position_;
-    if (kSms.get(smcr_) != kSmsEncoderBoth)
-      delta = delta >= 0 ? delta / 2 : -((-delta + 1) / 2);  // x2: one input's edges
-    const bool reversed = is_set(ccer_, kCcP) != is_set(ccer_, kCcerBits + kCcP);
-    if (reversed) delta = -delta;
-    const int64_t modulus = static_cast<int64_t>(arr_active_) + 1;
-    int64_t value = (static_cast<int64_t>(encoder_base_cnt_) + delta) % modulus;
-    if (value < 0) value += modulus;
-    return static_cast<uint32_t>(value);
+    return encoder_counter_at(*position);
   }
   if (!running() || frozen()) return cnt_;
   const uint64_t clk = timer_clock_hz();
@@ -158,6 +153,66 @@ uint32_t Timer::counter_now(uint64_t now_fs) {
   const Wide counts = static_cast<Wide>(now_fs - origin_fs_) * clk /
                       (static_cast<Wide>(psc_active_ + 1) * kFsPerSecond);
   return static_cast<uint32_t>(counts) & counter_mask();
+}
+
+// The encoder-mode counter when the encoder is at `position` (from the last rebase).
+uint32_t Timer::encoder_counter_at(int64_t position) const {
+  int64_t delta = position - encoder_base_position_;
+  if (kSms.get(smcr_) != kSmsEncoderBoth) delta = delta >= 0 ? delta / 2 : -((-delta + 1) / 2);  // x2: one input's edges
+  const bool reversed = is_set(ccer_, kCcP) != is_set(ccer_, kCcerBits + kCcP);
+  if (reversed) delta = -delta;
+  const int64_t modulus = static_cast<int64_t>(arr_active_) + 1;
+  int64_t value = (static_cast<int64_t>(encoder_base_cnt_) + delta) % modulus;
+  if (value < 0) value += modulus;
+  return static_cast<uint32_t>(value);
+}
+
+bool Timer::capturing(int ch) const {
+  const auto c = static_cast<uint32_t>(ch);
+  return kCcS.get(channel_byte(ccmr_, ch)) == kCcsInput && is_set(ccer_, kCcerBits * c + kCcE);
+}
+
+// The index edges since the last look, on every capturing channel routed from an index
+// pin. A channel starts counting edges when it starts capturing (the CCMR/CCER write).
+void Timer::take_captures() {
+  if (wiring_.kind != TimerKind::general) return;
+  for (int ch = 0; ch < kChannels; ++ch) {
+    const auto seen = capturing(ch) ? soc().index_edges(*this, wiring_.ch_signal[ch]) : std::nullopt;
+    if (!seen) {
+      edges_known_[ch] = false;
+      continue;
+    }
+    const uint32_t new_edges = seen->edges - edges_taken_[ch];  // wrapping
+    edges_taken_[ch] = seen->edges;
+    const bool known = edges_known_[ch];
+    edges_known_[ch] = true;
+    if (!known || new_edges == 0) continue;
+    // The counter as it was at the edge: an encoder-mode counter follows the position
+    // alone; a stopped one stood still. Any other counter's value then is not known here.
+    uint32_t value = cnt_;
+    if (encoder_mode() && running() && encoder_based_) {
+      value = encoder_counter_at(seen->position);
+    } else if (running()) {
+      soc().finding(Rule::unmodelled, std::string(name()) + " captures the index while counting its clock, not the "
+                                                            "encoder: the count at the edge is not modelled");
+    }
+    capture(ch, new_edges, value);
+  }
+}
+
+void Timer::capture(int ch, uint32_t new_edges, uint32_t value) {
+  const auto c = static_cast<uint32_t>(ch);
+  const uint32_t setting = channel_byte(ccmr_, ch);
+  const bool both_edges = is_set(ccer_, kCcerBits * c + kCcP) && is_set(ccer_, kCcerBits * c + kCcNp);
+  if (kIcPsc.get(setting) != 0 || both_edges || is_set(dier_, kCc1Ie + c)) {
+    soc().finding(Rule::unmodelled, std::string(name()) + ".CH" + std::to_string(ch + 1) +
+                                        ": an index capture with its prescaler, on both edges or with its "
+                                        "interrupt is not modelled");
+  }
+  ccr_[ch] = ccr_active_[ch] = value & counter_mask();
+  // An edge while CCxIF is still set, or more than one since the last look: overcapture.
+  if (is_set(sr_, kCc1If + c) || new_edges > 1) sr_ |= bit(kCc1Of + c);
+  sr_ |= bit(kCc1If + c);
 }
 
 void Timer::set_counter(uint32_t value, uint64_t now_fs) {
@@ -174,6 +229,7 @@ void Timer::set_counter(uint32_t value, uint64_t now_fs) {
 }
 
 void Timer::rebase_encoder() {
+  take_captures();  // edges before the rebase latch the counter as it was
   const auto position = soc().encoder_position(*this);
   encoder_base_cnt_ = cnt_;
   encoder_based_ = position.has_value();
@@ -276,6 +332,7 @@ void Timer::irq_lines(IrqLines& lines) const {
 bool Timer::read(uint32_t offset, uint32_t& value) {
   const uint64_t now = soc().now_fs();
   catch_up(now);
+  take_captures();
   const bool advanced = wiring_.kind == TimerKind::advanced, basic = wiring_.kind == TimerKind::basic;
   switch (offset) {
     case kCr1: value = cr1_; return true;
@@ -305,13 +362,20 @@ bool Timer::read(uint32_t offset, uint32_t& value) {
       return true;
     default: break;
   }
-  if (offset >= kCcr1 && offset < kCcr1 + 4 * kChannels) return value = ccr_[(offset - kCcr1) / 4], true;
+  if (offset >= kCcr1 && offset < kCcr1 + 4 * kChannels) {
+    const int ch = static_cast<int>((offset - kCcr1) / 4);
+    value = ccr_[ch];
+    // An input channel's CCRx holds its last capture; reading it clears CCxIF.
+    if (kCcS.get(channel_byte(ccmr_, ch)) != 0) sr_ &= ~bit(kCc1If + static_cast<uint32_t>(ch));
+    return true;
+  }
   return false;
 }
 
 bool Timer::write(uint32_t offset, uint32_t value, uint32_t lanes) {
   const uint64_t now = soc().now_fs();
   catch_up(now);
+  take_captures();
   const bool advanced = wiring_.kind == TimerKind::advanced, basic = wiring_.kind == TimerKind::basic;
   const uint32_t mask = counter_mask();
   switch (offset) {
@@ -357,9 +421,10 @@ bool Timer::write(uint32_t offset, uint32_t value, uint32_t lanes) {
       if (!was && encoder_mode()) rebase_encoder();
       return true;
     }
-    case kCcmr1: ccmr_[0] = merge_lanes(ccmr_[0], value, lanes), soc().refresh_pins(); return true;
-    case kCcmr2: ccmr_[1] = merge_lanes(ccmr_[1], value, lanes), soc().refresh_pins(); return true;
-    case kCcer: ccer_ = merge_lanes(ccer_, value, lanes), soc().refresh_pins(); return true;
+    // A channel that starts capturing counts the index edges from this write on.
+    case kCcmr1: ccmr_[0] = merge_lanes(ccmr_[0], value, lanes), soc().refresh_pins(), take_captures(); return true;
+    case kCcmr2: ccmr_[1] = merge_lanes(ccmr_[1], value, lanes), soc().refresh_pins(), take_captures(); return true;
+    case kCcer: ccer_ = merge_lanes(ccer_, value, lanes), soc().refresh_pins(), take_captures(); return true;
     case kDcr: dcr_ = merge_lanes(dcr_, value, lanes); return true;
     case kRcr:
       if (!advanced) return false;
@@ -382,6 +447,7 @@ bool Timer::write(uint32_t offset, uint32_t value, uint32_t lanes) {
   }
   if (offset >= kCcr1 && offset < kCcr1 + 4 * kChannels) {
     const int ch = static_cast<int>((offset - kCcr1) / 4);
+    if (kCcS.get(channel_byte(ccmr_, ch)) != 0) return true;  // read-only while an input (RM0090 18.4.13)
     ccr_[ch] = merge_lanes(ccr_[ch], value, lanes) & mask;
     if (!is_set(channel_byte(ccmr_, ch), kOcPe)) ccr_active_[ch] = ccr_[ch], soc().refresh_pins();
     return true;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Scripted runs of the emulated head that the checks (tests/stm32) and the figures'
 // runner (headkit-stm32-emulate) share: booting to the first control tick, a host session
-// that enables the axes and commands a saccade, reaching a state with every bridge
-// driven, and one fault-injection trial from such a state.
+// that enables the axes, homes them and commands a saccade, reaching a state with every
+// bridge driven, and one fault-injection trial from such a state.
 #pragma once
 
 #include <cstdint>
@@ -31,10 +31,20 @@ bool start_session(Machine& m, HostLink& host, std::string* why);
 // SetWiring for every axis, motor and encoder +1 (the board boots with its wiring
 // unconfirmed and refuses to enable until then).
 bool confirm_wiring(HostLink& host);
+// Home on the axes of the mask (start_session first), the host's keepalive pinging
+// meanwhile as homing is guarded motion, until each has reported or one has failed (within
+// kHomeTimeout_s of emulated time), then kHomedStop_s for the seek's stop. True if every
+// axis homed; `why` names the axis, step and fault of a failure. The reports are in
+// host.homings.
+inline constexpr double kHomeTimeout_s = 8.0;
+inline constexpr double kHomedStop_s = 0.2;
+bool home_all(Machine& m, HostLink& host, std::string* why, uint8_t axis_mask = protocol::kAllAxesMask);
+// start_session, then home_all: a head that takes position targets.
+bool start_homed_session(Machine& m, HostLink& host, std::string* why);
 void send_saccade(HostLink& host, const double (&angles_deg)[3]);
 // Runs until every bridge drives its motor (EN high, PWM running).
 bool run_until_all_driven(Machine& m, double timeout_s);
-// Boots, starts a session and commands kTestSaccade_deg until every bridge is driven.
+// Boots, starts a homed session and commands kTestSaccade_deg until every bridge is driven.
 bool drive_all_bridges(Machine& m, HostLink& host, std::string* why);
 
 struct FaultTrial {

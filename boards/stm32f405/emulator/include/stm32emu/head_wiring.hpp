@@ -5,13 +5,21 @@
 //                enables a bridge; enabled with the PWM low it brakes (both low sides on);
 //                DIR high drives the motor the way its encoder counts up;
 //   PA0/PA1, PB4/PB5, PB6/PB7  the three quadrature encoders (A, B);
+//   PA2, PC9, PB8  the encoders' index outputs (idle low, a pulse once per motor turn;
+//                pulled up, so a cut wire reads a steady high);
+//   PC0-PC2      the home switches: the contact pulls the line low while the flag covers
+//                it (pulled up: uncovered, or a cut wire, reads high);
 //   PA6          the e-stop: a normally-closed contact to GND with a pull-up, so released
 //                reads low and pressed (or a broken wire) high;
 //   PA9 / PA10   the host link: the MCU's TX to the host adapter, the adapter's TX (idle
 //                high while the cable is in) to the MCU's RX.
 // Three plant models (boards/plant) are the motors: each follows its bridge's EN, DIR and
-// PWM duty, and its encoder drives whichever timer's CH1/CH2 are routed from its pins. The
-// host side sends bytes at its own baud rate and takes what the MCU's TX pin sends.
+// PWM duty, and its encoder drives whichever timer's CH1/CH2 are routed from its pins. They
+// carry the shipped head's marks (plant::head_marks: hard stops 5 deg past the soft limits,
+// the switch's edge, the index) and power up where the scenario puts them (by default a
+// seeded random angle between the stops), so the image must home. The index edges reach
+// the timer channel routed from the index pin as captures (Timer), not as a drawn pulse.
+// The host side sends bytes at its own baud rate and takes what the MCU's TX pin sends.
 #pragma once
 
 #include <cstdint>
@@ -43,6 +51,13 @@ struct BridgeInput {
   bool operator==(const BridgeInput& o) const { return mode == o.mode && duty == o.duty; }
   bool operator!=(const BridgeInput& o) const { return !(*this == o); }
 };
+// The index edges a timer channel routed from an index pin has seen: how many (wrapping)
+// and the encoder position (x4 counts, as encoder_position gives it) at the latest.
+struct IndexEdges {
+  uint32_t edges;
+  int64_t position;
+};
+
 struct BridgeEvent {
   Stamp at;
   int axis;
@@ -61,6 +76,8 @@ class HeadWiring {
   static constexpr PinId kEnable[kAxes] = {{1, 12}, {1, 13}, {1, 14}};
   static constexpr PinId kEncoderA[kAxes] = {{0, 0}, {1, 4}, {1, 6}};
   static constexpr PinId kEncoderB[kAxes] = {{0, 1}, {1, 5}, {1, 7}};
+  static constexpr PinId kIndex[kAxes] = {{0, 2}, {2, 9}, {1, 8}};
+  static constexpr PinId kHomeSwitch[kAxes] = {{2, 0}, {2, 1}, {2, 2}};
   static constexpr PinId kEstop = {0, 6};
   static constexpr PinId kMcuTx = {0, 9};
   static constexpr PinId kMcuRx = {0, 10};
@@ -77,6 +94,12 @@ class HeadWiring {
   // The encoder position (x4 counts) seen by a timer whose CH1/CH2 signals are these, if
   // the pins of one encoder are routed to them.
   std::optional<int64_t> encoder_position(Signal ch1, Signal ch2, uint64_t now_fs);
+  // The index edges seen by a timer capturing `capture` while it counts the encoder on
+  // `ch1`/`ch2`, if an index pin is routed to it. An index of another axis than the
+  // encoder's is a finding (Rule::unmodelled: the timer's count at its edges is unknown).
+  std::optional<IndexEdges> index_edges(Signal capture, Signal ch1, Signal ch2, uint64_t now_fs);
+  // A home switch changed since the pins were last resolved (the caller refreshes them).
+  bool take_inputs_changed();
 
   plant::GearmotorPlant& plant(int axis) { return plants_[static_cast<size_t>(axis)]; }
   const plant::GearmotorPlant& plant(int axis) const { return plants_[static_cast<size_t>(axis)]; }
@@ -100,11 +123,21 @@ class HeadWiring {
   void run_until(uint64_t now_fs);
 
  private:
+  struct EncoderRoute {
+    int axis;
+    bool swapped;  // A on CH2, B on CH1: the timer counts the other way
+  };
+  std::optional<EncoderRoute> encoder_route(Signal ch1, Signal ch2) const;
+  void place_plants();
+  void sample_switches();
+
   Soc* soc_ = nullptr;
   Scenario scenario_;
   std::vector<plant::GearmotorPlant> plants_;
   BridgeInput bridges_[kAxes];
   bool stopped_ = true;
+  bool switch_covered_[kAxes] = {};  // as the pins were last resolved
+  bool inputs_changed_ = false;
   uint64_t plant_time_fs_ = 0;
   std::vector<BridgeEvent> bridge_events_;
   std::vector<StopEvent> stop_events_;

@@ -55,6 +55,7 @@ class HostLink {
   std::vector<protocol::Telemetry> telemetry;
   std::vector<protocol::FaultReport> faults;
   std::vector<protocol::PulseReport> pulses;
+  std::vector<protocol::HomeReport> homings;
   std::optional<protocol::Stats> stats;
   const protocol::FrameCounters& counters() const { return decoder_.counters(); }
   static constexpr double kDefaultTimeout_s = 0.05;

@@ -5,6 +5,7 @@
 // to show that the image copes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -35,6 +36,9 @@ inline constexpr uint32_t kHostBaud_hz = 921600;
 // sector 250 ms (64 KiB: 550 ms, 128 KiB: 1 s), a word 16 us.
 inline constexpr double kFlashErase16KTypical_s = 0.25, kFlashProgramWordTypical_s = 16e-6;
 
+// A random power-up angle keeps this far inside the hard stops.
+inline constexpr double kStartClearance_deg = 0.5;
+
 struct Scenario {
   uint32_t hse_hz = kBoardCrystal_hz;                          // the crystal fitted
   std::optional<double> hse_startup_s = kHseStartupTypical_s;  // nullopt: the crystal never starts
@@ -44,6 +48,11 @@ struct Scenario {
   uint32_t reset_flags = reset_flag::kPowerOn;
   uint32_t option_bytes = kFactoryOptionBytes;
   uint64_t ram_seed = 1;  // the power-on contents of SRAM and CCM (pseudo-random, not zero)
+  // Where the three joints power up (alt, az_left, az_right): each at a random angle between
+  // its hard stops (kStartClearance_deg clear of them) drawn from `start_seed`, unless
+  // `start_deg` places them. The encoders count from there: the image must home.
+  uint64_t start_seed = 1;
+  std::optional<std::array<double, 3>> start_deg;
   // A write through the AHB-APB bridge reaches the peripheral this many of its bus clock
   // cycles later, unless a DSB or a read on that bus waits for it: an interrupt flag cleared
   // just before an exception return is still set when the NVIC samples the line.

@@ -113,6 +113,10 @@ class Soc {
   void dma_request(DmaRequest r);
   bool dma_request_active(DmaRequest r) const;
   std::optional<int64_t> encoder_position(const Timer& t);
+  std::optional<IndexEdges> index_edges(const Timer& t, Signal capture);
+  // The plants advanced to now and the pins they drive (the home switches) resolved again
+  // if they changed: what a read of an input data register sees.
+  void sample_inputs();
   Timer* timer_by_number(int n);
   const Usart* usart_at(uint32_t dr_address) const;
 

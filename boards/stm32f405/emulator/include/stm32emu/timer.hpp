@@ -6,6 +6,13 @@
 //     levels (OSSI, OSSR, OISx) the outputs take with MOE off;
 //   general (TIM2-TIM5): the same time base and channels, and encoder mode (SMS 1-3) whose
 //     counter follows the encoder wired to the pins routed to CH1/CH2 (the plant's count);
+//     input capture of the encoder's index on a channel routed from an index pin (CCxS 01,
+//     CCxE; RM0090 18.3.5): each index edge latches the counter as it was at the edge into
+//     CCRx and sets CCxIF, an edge while CCxIF is set also CCxOF; reading CCRx clears
+//     CCxIF. Captures are taken when the timer is next accessed (its registers read or
+//     written), exact in value; their interrupt, the input prescaler and both-edge capture
+//     are findings (Rule::unmodelled), the input filter is not modelled (the index pulse
+//     lasts a whole count, far longer than its 8 samples);
 //   basic (TIM6, TIM7): the time base and its update interrupt only.
 // Time is exact: an update every (PSC+1)(ARR+1)(RCR+1) timer clocks of the APB timer clock.
 // Updates nobody listens to (no interrupt, no preload pending) are taken lazily.
@@ -38,7 +45,10 @@ inline constexpr Field kCcS{0, 2}, kOcM{4, 3};
 inline constexpr uint32_t kOcPe = 3;
 inline constexpr uint32_t kOcFrozen = 0, kOcForcedInactive = 4, kOcForcedActive = 5, kOcPwm1 = 6, kOcPwm2 = 7;
 // CCER: per channel a nibble: CCxE bit 0, CCxP bit 1.
-inline constexpr uint32_t kCcerBits = 4, kCcE = 0, kCcP = 1;
+inline constexpr uint32_t kCcerBits = 4, kCcE = 0, kCcP = 1, kCcNp = 3;
+// SR: CCxIF at bit x, CCxOF at bit 8 + x (x = 1..4); DIER: CCxIE at bit x.
+inline constexpr uint32_t kCc1If = 1, kCc1Of = 9, kCc1Ie = 1;
+inline constexpr Field kIcPsc{2, 2};
 // BDTR
 inline constexpr uint32_t kOssi = 10, kOssr = 11, kBke = 12, kBkp = 13, kAoe = 14, kMoe = 15;
 inline constexpr Field kLock{8, 2};
@@ -111,6 +121,10 @@ class Timer final : public Peripheral {
   void set_counter(uint32_t value, uint64_t now_fs);
   bool encoder_mode() const;
   void rebase_encoder();
+  uint32_t encoder_counter_at(int64_t position) const;
+  bool capturing(int ch) const;
+  void take_captures();
+  void capture(int ch, uint32_t new_edges, uint32_t value);
   uint32_t counter_mask() const;
 
   TimerWiring wiring_;
@@ -126,6 +140,9 @@ class Timer final : public Peripheral {
   uint32_t encoder_base_cnt_ = 0;
   int64_t encoder_base_position_ = 0;
   bool encoder_based_ = false;
+  // Input capture: the index edges already taken per channel (known: since capture began).
+  uint32_t edges_taken_[tim::kChannels] = {};
+  bool edges_known_[tim::kChannels] = {};
 };
 
 }  // namespace headkit::stm32emu
