@@ -2,11 +2,14 @@
 // The emulator's own model on hand-assembled code, so a check of the image can trust it:
 // the NVIC's exception entry and return keep the interrupted context, a fault escalates to
 // HardFault, an FPU instruction before CPACR faults and is reported, WFI sleeps until an
-// event, an unmodelled register stops the run naming its address, and a cleared interrupt
-// flag stays asserted while its write is still crossing the AHB-APB bridge.
+// event, an unmodelled register stops the run naming its address, a cleared interrupt
+// flag stays asserted while its write is still crossing the AHB-APB bridge, an encoder
+// timer captures its counter at the index's edges, and a home switch reads low while
+// covered.
 #include <gtest/gtest.h>
 #include <unicorn/unicorn.h>
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -145,6 +148,94 @@ TEST(Stm32Emulator, AUsartTransmitFedByDmaSendsEveryByteOnceInOrder) {
   EXPECT_EQ(m.wiring().host_take_received(), bytes);
   EXPECT_TRUE(rules::findings(m, {Rule::dma, Rule::unmodelled}).empty())
       << rules::join(rules::findings(m, {Rule::dma}));
+}
+
+// TIM2 counting the altitude encoder (PA0/PA1, x4) and capturing the index on CH3 (PA2),
+// as RM0090 18.3.5 describes the input capture; the plant knocked into a coast through its
+// index marks (once per motor turn), the registers read by the test (no CPU code).
+TEST(Stm32Emulator, AnIndexEdgeLatchesTheCounterAsItWasAtTheEdgeAndAnUnreadOneOvercaptures) {
+  Scenario s;
+  s.start_deg = {{0.0, 0.0, 0.0}};
+  Machine m(tiny_image(kSleep, {0, 6, 8, 10}), s);
+  Soc& soc = m.soc();
+  auto put = [&](uint32_t address, uint32_t value) { ASSERT_EQ(soc.write(address, 4, value, false), BusResult::ok); };
+  auto get = [&](uint32_t offset) {
+    uint32_t v = 0;
+    EXPECT_EQ(soc.read(kTim2Base + offset, 4, v, false), BusResult::ok);
+    return v;
+  };
+  constexpr uint32_t kAf1 = 1, kAlternate = 2, kModerResetA = 0xA8000000, kInputOnTi = 1, kEncoderX4 = 3;
+  constexpr uint32_t kCc3If = 1u << 3, kCc3Of = 1u << 11, kCc3E = 1u << 8;
+  put(kRccBase + rcc::kAhb1Enr, 1u << rcc::kGpioAEn);
+  put(kRccBase + rcc::kApb1Enr, 1u << rcc::kTim2En);
+  put(kGpioABase + gpio::kAfrl, kAf1 | kAf1 << 4 | kAf1 << 8);  // PA0, PA1, PA2: TIM2_CH1, CH2, CH3
+  put(kGpioABase + gpio::kModer, kModerResetA | kAlternate | kAlternate << 2 | kAlternate << 4);
+  put(kTim2Base + tim::kSmcr, kEncoderX4);
+  put(kTim2Base + tim::kCcmr1, kInputOnTi | kInputOnTi << 8);
+  put(kTim2Base + tim::kCcmr2, kInputOnTi);
+  put(kTim2Base + tim::kCcer, kCc3E);
+  put(kTim2Base + tim::kCnt, 0);
+  put(kTim2Base + tim::kCr1, 1u << tim::kCen);
+  plant::GearmotorPlant& p = m.wiring().plant(0);
+  const int32_t counted_from = p.encoder_counts();
+  const auto latched_counter = [&] { return static_cast<uint32_t>(p.index_latch().counts - counted_from); };
+  // Turning at ~115 deg/s (knocked every millisecond against its friction): an index
+  // every ~70 ms at 43:1.
+  constexpr float kKnock_rad_s = 2.0f;
+  const auto turn_for_ms = [&](int ms) {
+    for (int i = 0; i < ms; ++i) {
+      p.knock(kKnock_rad_s);
+      ASSERT_TRUE(m.run_for(1e-3).ok());
+      m.wiring().advance(soc.now_fs());
+    }
+  };
+  turn_for_ms(200);
+  const uint32_t sr = get(tim::kSr);  // the read takes the edges since the CCER write
+  ASSERT_GE(p.index_latch().edges, 2u) << "the coast crossed fewer than two index marks";
+  EXPECT_EQ(sr & (kCc3If | kCc3Of), kCc3If | kCc3Of) << "two unread edges: captured and overcaptured";
+  EXPECT_EQ(get(tim::kCcr1 + 8), latched_counter()) << "CCR3 is the counter at the latest edge, not now";
+  EXPECT_NE(get(tim::kCnt), latched_counter()) << "the axis coasted on past its index";
+  EXPECT_EQ(get(tim::kSr) & (kCc3If | kCc3Of), kCc3Of) << "reading CCR3 clears CC3IF only";
+  put(kTim2Base + tim::kSr, ~kCc3Of);
+  // Read every millisecond: each edge once, no overcapture.
+  uint32_t edges = p.index_latch().edges, captures = 0;
+  for (int ms = 0; ms < 200; ++ms) {
+    turn_for_ms(1);
+    const uint32_t flags = get(tim::kSr);
+    EXPECT_EQ(flags & kCc3Of, 0u) << "an overcapture with every edge read";
+    if ((flags & kCc3If) == 0) continue;
+    ++captures;
+    EXPECT_EQ(get(tim::kCcr1 + 8), latched_counter());
+  }
+  EXPECT_EQ(captures, p.index_latch().edges - edges);
+  EXPECT_GE(captures, 1u);
+}
+
+// The switches' lines (PC0-PC2, the board's pull-ups): low while the flag covers the
+// switch (the joint at or above the edge, joint 0), high uncovered or with the wire cut.
+TEST(Stm32Emulator, AHomeSwitchLineReadsLowExactlyWhileItsFlagCoversTheSwitch) {
+  Scenario s;
+  s.start_deg = {{5.0, -3.0, 5.0}};
+  Machine m(tiny_image(kSleep, {0, 6, 8, 10}), s);
+  Soc& soc = m.soc();
+  ASSERT_EQ(soc.write(kRccBase + rcc::kAhb1Enr, 4, 1u << rcc::kGpioCEn, false), BusResult::ok);
+  const auto lines = [&] {
+    uint32_t v = 0;
+    EXPECT_EQ(soc.read(kGpioABase + 2 * kBlockSize + gpio::kIdr, 4, v, false), BusResult::ok);
+    return v & 7u;
+  };
+  EXPECT_EQ(lines(), 0b010u) << "alt and az_right covered, az_left not";
+  m.wiring().plant(2).cut_switch();
+  EXPECT_EQ(lines(), 0b110u) << "a cut wire reads uncovered";
+  plant::GearmotorPlant& az_left = m.wiring().plant(1);
+  double covered_at_deg = -1;
+  for (int step = 0; step < 800 && covered_at_deg < -0.5; ++step) {
+    az_left.knock(0.5f);  // ~29 deg/s toward the edge at joint 0
+    ASSERT_TRUE(m.run_for(0.25e-3).ok());
+    if ((lines() & 0b010u) == 0) covered_at_deg = az_left.load_angle_rad() * 180.0 / M_PI;
+  }
+  EXPECT_GE(covered_at_deg, 0.0) << "covered before the edge (or never)";
+  EXPECT_LT(covered_at_deg, 0.05) << "read covered only well past the edge";
 }
 
 }  // namespace
