@@ -81,8 +81,8 @@ bool home_all(Machine& m, HostLink& host, std::string* why, uint8_t axis_mask) {
   for (const protocol::HomeReport& r : host.homings) {
     if (r.homed()) continue;
     if (why != nullptr) {
-      *why = "axis " + std::to_string(r.axis) + " failed to home in step " + protocol::homing_step_name(r.step) +
-             ": " + protocol::fault_name(r.fault);
+      *why = "axis " + std::to_string(r.axis) + " failed to home in step " + protocol::homing_step_name(r.step) + ": " +
+             protocol::fault_name(r.fault);
     }
     return false;
   }

@@ -45,8 +45,8 @@ void HeadWiring::place_plants() {
   for (int a = 0; a < kAxes; ++a) {
     plant::GearmotorPlant& p = plants_[static_cast<size_t>(a)];
     const firmware::AxisConfig& axis = kHead.axes[a];
-    const plant::GearmotorPlant::Marks m =
-        plant::head_marks(p.data(), axis.soft.min_rad, axis.soft.max_rad, axis.homing.home_offset_rad);
+    const plant::GearmotorPlant::Marks m = plant::head_marks(p.data(), axis.soft.min_rad, axis.soft.max_rad,
+                                                             axis.homing.home_offset_rad);
     p.set_marks(m);
     double start_rad = 0;
     if (scenario_.start_deg) {
@@ -156,8 +156,10 @@ std::optional<IndexEdges> HeadWiring::index_edges(Signal capture, Signal ch1, Si
   if (!route) return std::nullopt;  // the timer counts no encoder: its captures are not modelled
   if (route->axis != index_axis) {
     soc_->finding(Rule::unmodelled, "the index of axis " + std::to_string(index_axis) + " (" +
-                                        pin_name(kIndex[index_axis]) + ") captured by a timer counting the encoder "
-                                        "of axis " + std::to_string(route->axis));
+                                        pin_name(kIndex[index_axis]) +
+                                        ") captured by a timer counting the encoder "
+                                        "of axis " +
+                                        std::to_string(route->axis));
     return std::nullopt;
   }
   advance(now_fs);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // headkit-stm32-emulate: the flashed STM32F405 image on the emulator, once, with its
 // figures printed: boots it from its reset vector in a scenario (the crystal, the LSI,
-// the silicon revision), runs a host session (identify, enable, a saccade), checks the
+// the silicon revision), runs a host session (identify, enable, home, a saccade), checks the
 // reference manual's rules, injects faults from a state with every bridge driven, and
 // prints what the README cites (instructions from reset to the first tick, the stack's
 // low-water mark, the control tick's instructions, the worst instructions from a fault to
@@ -21,11 +21,13 @@ using namespace headkit::stm32emu;
 
 constexpr const char* kUsage =
     "usage: headkit-stm32-emulate [--image ELF] [--hse-mhz N | --hse-never] [--revision a|z|1|2|y]\n"
-    "                             [--lsi-hz HZ] [--faults N] [--seed S] [--session-ms MS] [--trace N]\n"
+    "                             [--lsi-hz HZ] [--start-seed S] [--faults N] [--seed S] [--session-ms MS]\n"
+    "                             [--trace N]\n"
     "  --image       the ELF (default: the arm-cortex-m4 preset's build, or HEADKIT_STM32_IMAGE)\n"
     "  --hse-mhz     the crystal fitted (default 8); --hse-never: it never starts\n"
     "  --revision    DBGMCU REV_ID: a, z, 1, 2 (default), y\n"
     "  --lsi-hz      the LSI's actual frequency (17000-47000, default 32000)\n"
+    "  --start-seed  the seed of the joints' random power-up angles (default 1)\n"
     "  --faults      fault injections for the fault-to-stop figure (default 200)\n"
     "  --seed        their seed (default 1)\n"
     "  --session-ms  how long the session runs after the saccade (default 300)\n"
@@ -88,6 +90,8 @@ Options parse(int argc, char** argv) {
       o.scenario.lsi_hz = number(value());
       if (o.scenario.lsi_hz < kLsiMin_hz || o.scenario.lsi_hz > kLsiMax_hz)
         usage_error("--lsi-hz: outside 17000-47000");
+    } else if (a == "--start-seed") {
+      o.scenario.start_seed = static_cast<uint64_t>(number(value()));
     } else if (a == "--faults") {
       o.faults = static_cast<int>(number(value()));
     } else if (a == "--seed") {
@@ -151,8 +155,17 @@ int main(int argc, char** argv) {
                 static_cast<double>(c.pclk2_hz) / kMHz, m.soc().flash.acr());
     std::printf("host link: USART1 at %.0f baud\n", m.soc().usart1.baud());
 
+    std::printf(
+        "power-up angles (start seed %llu): (%.3f, %.3f, %.3f) deg\n",
+        static_cast<unsigned long long>(o.scenario.start_seed), m.wiring().plant(0).load_angle_rad() * 180.0 / M_PI,
+        m.wiring().plant(1).load_angle_rad() * 180.0 / M_PI, m.wiring().plant(2).load_angle_rad() * 180.0 / M_PI);
     std::string why;
     const bool session = drive_all_bridges(m, host, &why);
+    for (const headkit::protocol::HomeReport& r : host.homings) {
+      std::printf("homing: axis %d %s in %u ms (index at %ld counts from power-up, zero at %ld)\n", r.axis,
+                  r.homed() ? "homed" : "FAILED", r.duration_ms, static_cast<long>(r.index_counts),
+                  static_cast<long>(r.zero_offset_counts));
+    }
     bool ok = session;
     if (session) {
       const RunResult r = m.run_for(o.session_ms * 1e-3);
@@ -160,7 +173,7 @@ int main(int argc, char** argv) {
       uint64_t mean = 0, worst = 0;
       tick_cost(m, mean, worst);
       std::printf(
-          "session: identify, enable and a saccade to (%.0f, %.0f, %.0f) deg answered; after %d ms the cameras "
+          "session: identify, enable, home and a saccade to (%.0f, %.0f, %.0f) deg answered; after %d ms the cameras "
           "are at (%.3f, %.3f, %.3f) deg%s\n",
           kTestSaccade_deg[0], kTestSaccade_deg[1], kTestSaccade_deg[2], o.session_ms,
           m.wiring().plant(0).load_angle_rad() * 180.0 / M_PI, m.wiring().plant(1).load_angle_rad() * 180.0 / M_PI,

@@ -158,7 +158,8 @@ uint32_t Timer::counter_now(uint64_t now_fs) {
 // The encoder-mode counter when the encoder is at `position` (from the last rebase).
 uint32_t Timer::encoder_counter_at(int64_t position) const {
   int64_t delta = position - encoder_base_position_;
-  if (kSms.get(smcr_) != kSmsEncoderBoth) delta = delta >= 0 ? delta / 2 : -((-delta + 1) / 2);  // x2: one input's edges
+  if (kSms.get(smcr_) != kSmsEncoderBoth)
+    delta = delta >= 0 ? delta / 2 : -((-delta + 1) / 2);  // x2: one input's edges
   const bool reversed = is_set(ccer_, kCcP) != is_set(ccer_, kCcerBits + kCcP);
   if (reversed) delta = -delta;
   const int64_t modulus = static_cast<int64_t>(arr_active_) + 1;
@@ -193,8 +194,9 @@ void Timer::take_captures() {
     if (encoder_mode() && running() && encoder_based_) {
       value = encoder_counter_at(seen->position);
     } else if (running()) {
-      soc().finding(Rule::unmodelled, std::string(name()) + " captures the index while counting its clock, not the "
-                                                            "encoder: the count at the edge is not modelled");
+      soc().finding(Rule::unmodelled, std::string(name()) +
+                                          " captures the index while counting its clock, not the "
+                                          "encoder: the count at the edge is not modelled");
     }
     capture(ch, new_edges, value);
   }
