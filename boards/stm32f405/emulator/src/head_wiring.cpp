@@ -155,11 +155,9 @@ std::optional<IndexEdges> HeadWiring::index_edges(Signal capture, Signal ch1, Si
   const auto route = encoder_route(ch1, ch2);
   if (!route) return std::nullopt;  // the timer counts no encoder: its captures are not modelled
   if (route->axis != index_axis) {
-    soc_->finding(Rule::unmodelled, "the index of axis " + std::to_string(index_axis) + " (" +
-                                        pin_name(kIndex[index_axis]) +
-                                        ") captured by a timer counting the encoder "
-                                        "of axis " +
-                                        std::to_string(route->axis));
+    const std::string what = "the index of axis " + std::to_string(index_axis) + " (" + pin_name(kIndex[index_axis]) +
+                             ") captured by a timer counting axis " + std::to_string(route->axis) + "'s encoder";
+    soc_->finding(Rule::unmodelled, what);
     return std::nullopt;
   }
   advance(now_fs);

@@ -194,9 +194,8 @@ void Timer::take_captures() {
     if (encoder_mode() && running() && encoder_based_) {
       value = encoder_counter_at(seen->position);
     } else if (running()) {
-      soc().finding(Rule::unmodelled, std::string(name()) +
-                                          " captures the index while counting its clock, not the "
-                                          "encoder: the count at the edge is not modelled");
+      const std::string what = std::string(name()) + " captures the index while not counting its encoder";
+      soc().finding(Rule::unmodelled, what + ": the count at the edge is not modelled");
     }
     capture(ch, new_edges, value);
   }
