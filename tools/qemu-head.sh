@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# usage: tools/qemu-head.sh [--icount] [--start-deg ALT AZ_LEFT AZ_RIGHT | --seed N] [IMAGE.elf]
+# usage: tools/qemu-head.sh [--icount] [--start-deg ALT AZ_LEFT AZ_RIGHT | --seed N] [--flash FILE] [IMAGE.elf]
 # Runs the head controller's Cortex-M4 image (boards/qemu-an386, with the plant models
 # inside) under qemu-system-arm -M mps2-an386, its UART on a pseudo-terminal. The first
 # line printed is `port: /dev/pts/N`, as headkit-sim prints; then it runs until killed.
@@ -15,11 +15,19 @@
 # counting from there; each axis is to be homed (headkit home) before it takes a target.
 # The place reaches the image through QEMU's -device loader (boards/qemu-an386/head_main.cpp,
 # PowerUp, at 0x20000000).
+# --flash FILE keeps the head's configuration flash (two 16 KiB sectors) in FILE, as
+# headkit-sim's --flash does: created erased if absent, a file of another size refused (the
+# head then runs without flash, FILE untouched), every erase and word programmed written
+# through at once, so a saved configuration survives a restart (or a kill -9). The image
+# reaches the file by ARM semihosting (boards/qemu-an386/semihosted_flash.hpp), enabled
+# only then: it gives the image the host's files as this user. What the image says about
+# the file (and anything else QEMU prints) comes on this script's stderr.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 icount=()
 seed=$(( $(date +%s) & 0x7FFFFFFF ))
 start=()
+flash=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --icount) icount=(-icount shift=0); shift ;;
@@ -33,6 +41,13 @@ while [[ $# -gt 0 ]]; do
         start+=("$(awk -v d="$a" 'BEGIN { printf "%d", (d < 0 ? d * 1000 - 0.5 : d * 1000 + 0.5) }')")
       done
       shift 4 ;;
+    --flash)
+      [[ -n "${2:-}" ]] || { echo "qemu-head: --flash wants a file" >&2; exit 2; }
+      # Absolute: QEMU opens it from its own working directory. A comma is doubled in a
+      # QEMU option's value; the image takes the rest of its command line as the path.
+      path=$(realpath -m -- "$2")
+      flash=(-semihosting-config "enable=on,target=native,arg=--flash,arg=${path//,/,,}")
+      shift 2 ;;
     *) break ;;
   esac
 done
@@ -50,6 +65,7 @@ else
   word 0x20000004 "$seed"
   echo "qemu-head: powered up at a place drawn from --seed $seed, to be homed" >&2
 fi
+[[ ${#flash[@]} -eq 0 ]] || word 0x20000010 0x48464C53  # PowerUp::kFlashMagic: the path is on the command line
 image=${1:-$root/build/arm-cortex-m4/boards/qemu-an386/headkit_head_qemu.elf}
 if [[ $# -gt 0 ]]; then
   [[ -f "$image" ]] || { echo "qemu-head: no image at $image" >&2; exit 2; }
@@ -63,10 +79,11 @@ fi
 command -v qemu-system-arm >/dev/null || { echo "qemu-head: qemu-system-arm is not installed" >&2; exit 2; }
 
 log=$(mktemp)
-qemu-system-arm -M mps2-an386 -nographic -monitor none -serial pty "${icount[@]}" \
+qemu-system-arm -M mps2-an386 -nographic -monitor none -serial pty "${icount[@]}" "${flash[@]}" \
   -kernel "$image" "${power_up[@]}" >"$log" 2>&1 &
 qemu=$!
-trap 'kill $qemu 2>/dev/null; wait $qemu 2>/dev/null; rm -f "$log"' EXIT
+forward=
+trap 'kill $qemu $forward 2>/dev/null; wait $qemu 2>/dev/null; rm -f "$log"' EXIT
 trap 'exit 0' INT TERM
 for _ in $(seq 100); do
   port=$(grep -o '/dev/pts/[0-9]*' "$log" | head -1 || true)
@@ -75,5 +92,13 @@ for _ in $(seq 100); do
   sleep 0.05
 done
 [[ -n "${port:-}" ]] || { cat "$log" >&2; echo "qemu-head: no pty from qemu-system-arm" >&2; exit 1; }
+# QEMU's output from the start (the image's semihosting lines among it) on stderr, as it
+# comes; the log is unlinked at once (tail reads it by its descriptor), so that nothing is
+# left behind when the script is killed outright.
+exec 3<"$log"
+rm -f "$log"
+tail -n +1 -f --pid=$qemu <&3 >&2 &
+forward=$!
+exec 3<&-
 echo "port: $port"
 wait $qemu

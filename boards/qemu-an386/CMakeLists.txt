@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 # mps2-an386 (Cortex-M4F) as QEMU models it: startup, vector table, linker script, UART0
-# (polled, or receiving by interrupt), SysTick timing and semihosting exit. Test and
+# (polled, or receiving by interrupt), SysTick timing, semihosting (exit, host files). Test and
 # measurement images link this; headkit_head_qemu is the head controller itself.
-add_library(headkit_board_qemu_an386 STATIC startup.cpp board.cpp)
+add_library(headkit_board_qemu_an386 STATIC startup.cpp board.cpp semihosting.cpp)
 target_include_directories(headkit_board_qemu_an386 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 target_compile_options(headkit_board_qemu_an386 PRIVATE -ffreestanding)
 headkit_strict(headkit_board_qemu_an386)
@@ -16,8 +16,9 @@ function(headkit_qemu_an386_executable target)
   set_target_properties(${target} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${HEADKIT_QEMU_AN386_LINKER_SCRIPT})
 endfunction()
 
-# The head controller with the plant models inside: run it with tools/qemu-head.sh.
-add_executable(headkit_head_qemu head_main.cpp)
+# The head controller with the plant models inside, its configuration flash in a host file
+# (semihosting) when asked for: run it with tools/qemu-head.sh.
+add_executable(headkit_head_qemu head_main.cpp semihosted_flash.cpp)
 target_link_libraries(headkit_head_qemu PRIVATE headkit_firmware headkit_plant)
 target_compile_options(headkit_head_qemu PRIVATE -ffreestanding)
 headkit_strict(headkit_head_qemu)

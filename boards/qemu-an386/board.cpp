@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "board.hpp"
 
+#include "semihosting.hpp"
+
 namespace headkit::board {
 namespace {
 
@@ -152,10 +154,8 @@ bool uart_try_write(uint8_t byte) {
 
 [[noreturn]] void exit(int status) {
   // SYS_EXIT_EXTENDED (0x20) with {ADP_Stopped_ApplicationExit, status}.
-  volatile uint32_t block[2] = {0x20026u, static_cast<uint32_t>(status)};
-  register uint32_t r0 __asm__("r0") = 0x20;
-  register volatile uint32_t* r1 __asm__("r1") = block;
-  __asm__ volatile("bkpt 0xAB" : : "r"(r0), "r"(r1) : "memory");
+  const uint32_t block[2] = {0x20026u, static_cast<uint32_t>(status)};
+  semihosting::call(0x20, block);
   for (;;) {
   }
 }

@@ -8,10 +8,14 @@
 // more real time than a period: its virtual clock then fell to ~0.6x real time.) The
 // core's clock is control time, one period per tick, as in headkit-sim, kept within
 // kCatchUp_ms of the board clock after the emulator stalls; the tick's own duration is
-// still timed by SysTick, in instructions under -icount shift=0.
+// still timed by SysTick, in instructions under -icount shift=0. The configuration flash,
+// with --flash, is a host file through semihosting (semihosted_flash.hpp): a save runs
+// from on_byte in this loop, between ticks, which wait for it (and are then caught up or
+// skipped as after any stall).
 #include "board.hpp"
 #include "headkit/firmware/head_controller.hpp"
 #include "headkit/plant/gearmotor_plant.hpp"
+#include "semihosted_flash.hpp"
 
 namespace {
 
@@ -24,11 +28,16 @@ constexpr uint32_t kCatchUp_ms = 80;
 
 // Where the head powered up (tools/qemu-head.sh --start-deg / --seed, through QEMU's
 // -device loader): the image never loads or zeroes it (linker.ld, .power_up).
+// With --flash, the flash word says QEMU runs with semihosting and names the flash's file on
+// its semihosting command line (semihosted_flash.hpp); without it the image never makes a
+// semihosting call (one would fault) and the head has no flash, as before.
 struct PowerUp {
   static constexpr uint32_t kAnglesMagic = 0x48505541u;  // "HPUA": start_mdeg holds the angles
   static constexpr uint32_t kSeedMagic = 0x48505553u;    // "HPUS": start_mdeg[0] is a seed
+  static constexpr uint32_t kFlashMagic = 0x48464C53u;   // "HFLS": flash_file: --flash FILE given
   uint32_t magic;
   int32_t start_mdeg[3];
+  uint32_t flash_file;
 };
 __attribute__((section(".power_up"), used)) volatile PowerUp g_power_up;
 
@@ -49,8 +58,9 @@ class QemuHead final : public firmware::Board {
  public:
   // The plants get the shipped head's stops, switches and indices, and are placed where
   // the power-up block says (0 without one); the encoders count from there.
-  QemuHead()
-      : plants_{plant::GearmotorPlant(drive::altitude_drive()), plant::GearmotorPlant(drive::azimuth_drive()),
+  explicit QemuHead(firmware::ConfigFlash* flash)
+      : flash_(flash),
+        plants_{plant::GearmotorPlant(drive::altitude_drive()), plant::GearmotorPlant(drive::azimuth_drive()),
                 plant::GearmotorPlant(drive::azimuth_drive())} {
     uint32_t random_state = static_cast<uint32_t>(g_power_up.start_mdeg[0]) | 1u;
     for (int i = 0; i < 3; ++i) {
@@ -107,8 +117,10 @@ class QemuHead final : public firmware::Board {
   }
   void kick_watchdog() override {}  // the board model has no watchdog worth arming
   bool estop_input() override { return false; }
+  firmware::ConfigFlash* config_flash() override { return flash_; }
 
  private:
+  firmware::ConfigFlash* flash_;  // nullptr: none (no --flash, or its file refused)
   plant::GearmotorPlant plants_[3];
   int32_t boot_counts_[3] = {};  // incremental encoders: the count at power-up
   firmware::Bridge bridge_[3] = {firmware::Bridge::off, firmware::Bridge::off, firmware::Bridge::off};
@@ -121,7 +133,10 @@ class QemuHead final : public firmware::Board {
 }  // namespace
 
 int main() {
-  static QemuHead head;
+  // Opened before the core, which loads the saved configuration as it is constructed.
+  static board::SemihostedFlash flash;
+  const bool has_flash = g_power_up.flash_file == PowerUp::kFlashMagic && flash.open_from_command_line();
+  static QemuHead head(has_flash ? &flash : nullptr);
   static firmware::HeadController core(head, kConfig);
   const uint32_t rate = core.config().loop_rate_hz;
   const uint32_t ticks_per_ms = rate / 1000u;

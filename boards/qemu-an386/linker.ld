@@ -21,8 +21,9 @@ SECTIONS
     KEEP(*(.init_array))
     __init_array_end = .;
   } > CODE
-  /* Where the head is at power-up, written by tools/qemu-head.sh through QEMU's
-     -device loader before the image runs: never loaded, never zeroed. */
+  /* Where the head is at power-up, and whether --flash was given, written by
+     tools/qemu-head.sh through QEMU's -device loader before the image runs: never loaded,
+     never zeroed. */
   .power_up (NOLOAD) : { KEEP(*(.power_up)) . = ALIGN(16); } > DATA
   ASSERT(ADDR(.power_up) == 0x20000000, "tools/qemu-head.sh writes the power-up block at 0x20000000")
   .data : {
