@@ -14,9 +14,11 @@ constexpr int32_t kHostEnoent = 2;  // the host's (Linux's) "no such file"
 constexpr char kOption[] = "--flash ";
 constexpr size_t kCommandLineCapacity = 512;  // the option and a path
 
+constexpr uint32_t kDecimalBase = 10;
 // Room for any int32_t in decimal and its NUL; for "host errno " and one.
-using DecimalText = char[12];
-using ReasonText = char[32];
+constexpr size_t kDecimalChars = 12, kReasonChars = 32;
+using DecimalText = char[kDecimalChars];
+using ReasonText = char[kReasonChars];
 
 // What the console says, in pieces (no printf in this image).
 void say(const char* a, const char* b = "", const char* c = "") {
@@ -31,8 +33,8 @@ const char* decimal(int32_t v, DecimalText& out) {
   *--p = 0;
   uint32_t u = v < 0 ? 0u - static_cast<uint32_t>(v) : static_cast<uint32_t>(v);
   do {
-    *--p = static_cast<char>('0' + u % 10u);
-    u /= 10u;
+    *--p = static_cast<char>('0' + u % kDecimalBase);
+    u /= kDecimalBase;
   } while (u != 0);
   if (v < 0) *--p = '-';
   return p;
@@ -44,8 +46,12 @@ struct HostError {
   const char* text;
 };
 constexpr HostError kHostErrors[] = {
-    {kHostEnoent, "no such file or directory"}, {13, "permission denied"},       {20, "a part of the path is not a folder"},
-    {21, "is a directory"},                     {28, "no space left on device"}, {30, "read-only file system"},
+    {kHostEnoent, "no such file or directory"},
+    {13, "permission denied"},
+    {20, "a part of the path is not a folder"},
+    {21, "is a directory"},
+    {28, "no space left on device"},
+    {30, "read-only file system"},
 };
 const char* reason(int32_t host_errno, ReasonText& out) {
   for (const HostError& e : kHostErrors) {
@@ -109,7 +115,8 @@ bool SemihostedFlash::open(const char* path) {
     say("qemu-head: --flash ", path, ": ");
     say(decimal(length, number), " bytes, not the ");
     say(decimal(static_cast<int32_t>(kFileBytes), number), " of two ");
-    say(decimal(static_cast<int32_t>(kSectorBytes), number), "-byte sectors (not a headkit flash file?), so the head has no flash\n");
+    say(decimal(static_cast<int32_t>(kSectorBytes), number),
+        "-byte sectors (not a headkit flash file?), so the head has no flash\n");
     sh::close(file_);
     file_ = sh::kNoFile;
     return false;

@@ -29,14 +29,20 @@ inline bool qemu_image_present() {
   return image != nullptr && access(image, R_OK) == 0;
 }
 
+// Skips the test when a device of this kind cannot run here (the QEMU image absent), or
+// fails it if HEADKIT_REQUIRE_QEMU is set. Called from a SetUp: the body runs only if not.
+inline void require_device(DeviceProcess::Kind kind) {
+  if (kind == DeviceProcess::Kind::qemu && !(qemu_image_present() && DeviceProcess::available(kind))) {
+    if (std::getenv("HEADKIT_REQUIRE_QEMU")) FAIL() << "HEADKIT_REQUIRE_QEMU is set but the QEMU image cannot run";
+    GTEST_SKIP() << "no QEMU image (set HEADKIT_QEMU_IMAGE, build it with the arm-cortex-m4 preset)";
+  }
+}
+
 class HeadDevice : public testing::TestWithParam<DeviceProcess::Kind> {
  protected:
   void SetUp() override {
-    if (GetParam() == DeviceProcess::Kind::qemu && !(qemu_image_present() && DeviceProcess::available(GetParam()))) {
-      if (std::getenv("HEADKIT_REQUIRE_QEMU")) FAIL() << "HEADKIT_REQUIRE_QEMU is set but the QEMU image cannot run";
-      GTEST_SKIP() << "no QEMU image (set HEADKIT_QEMU_IMAGE, build it with the arm-cortex-m4 preset)";
-    }
-    device_ = std::make_unique<DeviceProcess>(GetParam());
+    require_device(GetParam());
+    if (!HasFatalFailure() && !IsSkipped()) device_ = std::make_unique<DeviceProcess>(GetParam());
   }
   // A head that powered up somewhere (headkit-sim and the QEMU head start at a random
   // place, its seed in the test's log) and is homed before the test drives it, as a user's

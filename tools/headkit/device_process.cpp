@@ -42,16 +42,25 @@ bool on_path(const std::string& program) {
   return false;
 }
 
-// The program and its arguments for a kind, or empty when it cannot be found.
-std::vector<std::string> command_for(DeviceProcess::Kind kind) {
+// headkit-sim, or empty when it cannot be found.
+std::string sim_program(const fs::path& here) {
+  if (const char* env = std::getenv("HEADKIT_SIM")) return env;
+  for (const fs::path& p : {here / "headkit-sim", here / "../../boards/sim/headkit-sim"}) {
+    if (access(p.c_str(), X_OK) == 0) return fs::weakly_canonical(p).string();
+  }
+  if (on_path("headkit-sim")) return "headkit-sim";
+  return {};
+}
+
+// The program and its arguments for a kind (`extra_args` among them), or empty when it
+// cannot be found.
+std::vector<std::string> command_for(DeviceProcess::Kind kind, const std::vector<std::string>& extra_args = {}) {
   const fs::path here = self_dir();
   if (kind == DeviceProcess::Kind::sim) {
-    if (const char* env = std::getenv("HEADKIT_SIM")) return {env};
-    for (const fs::path& p : {here / "headkit-sim", here / "../../boards/sim/headkit-sim"}) {
-      if (access(p.c_str(), X_OK) == 0) return {fs::weakly_canonical(p).string()};
-    }
-    if (on_path("headkit-sim")) return {"headkit-sim"};
-    return {};
+    std::vector<std::string> cmd = {sim_program(here)};
+    if (cmd[0].empty()) return {};
+    cmd.insert(cmd.end(), extra_args.begin(), extra_args.end());
+    return cmd;
   }
   if (!on_path("qemu-system-arm")) return {};
   std::string script;
@@ -68,6 +77,8 @@ std::vector<std::string> command_for(DeviceProcess::Kind kind) {
   if (script.empty()) return {};
   std::vector<std::string> cmd = {"bash", script};
   if (kind == DeviceProcess::Kind::qemu_counting) cmd.push_back("--icount");
+  // The script's options before the image: it takes its first other word as the image.
+  cmd.insert(cmd.end(), extra_args.begin(), extra_args.end());
   if (const char* image = std::getenv("HEADKIT_QEMU_IMAGE")) cmd.push_back(image);
   return cmd;
 }
@@ -77,13 +88,12 @@ std::vector<std::string> command_for(DeviceProcess::Kind kind) {
 bool DeviceProcess::available(Kind kind) { return !command_for(kind).empty(); }
 
 DeviceProcess::DeviceProcess(Kind kind, const std::vector<std::string>& extra_args) {
-  std::vector<std::string> cmd = command_for(kind);
+  const std::vector<std::string> cmd = command_for(kind, extra_args);
   if (cmd.empty()) {
     throw Error(kind == Kind::sim ? "cannot find headkit-sim (set HEADKIT_SIM to its path)"
                                   : "cannot start the QEMU image: qemu-system-arm or tools/qemu-head.sh not found "
                                     "(install qemu-system-arm, or set HEADKIT_QEMU_HEAD to the script)");
   }
-  cmd.insert(cmd.end(), extra_args.begin(), extra_args.end());
   description_ = kind == Kind::sim    ? "headkit-sim"
                  : kind == Kind::qemu ? "QEMU mps2-an386"
                                       : "QEMU mps2-an386 -icount shift=0";
@@ -129,6 +139,14 @@ DeviceProcess::DeviceProcess(Kind kind, const std::vector<std::string>& extra_ar
   line = line.substr(0, line.find('\n'));
   if (line.rfind("port: ", 0) != 0) throw Error(description_ + " printed '" + line + "' instead of its port");
   port_ = line.substr(6);
+}
+
+void DeviceProcess::kill_now() {
+  if (pid_ <= 0) return;
+  kill(-pid_, SIGKILL);
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  pid_ = -1;
 }
 
 DeviceProcess::~DeviceProcess() {

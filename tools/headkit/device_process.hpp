@@ -17,11 +17,16 @@ class DeviceProcess {
   enum class Kind { sim, qemu, qemu_counting };
   // Finds the program (next to this executable, in the build tree, or on PATH), starts it
   // and waits for its port (20 s; 300 s for QEMU, whose script may build the image first).
-  // `extra_args` go to the program (headkit-sim's fault injection, say).
+  // `extra_args` go to the program (headkit-sim's fault injection, say; --flash FILE for
+  // either), for QEMU before the image.
   explicit DeviceProcess(Kind kind, const std::vector<std::string>& extra_args = {});
   ~DeviceProcess();
   DeviceProcess(const DeviceProcess&) = delete;
   DeviceProcess& operator=(const DeviceProcess&) = delete;
+
+  // Stops it at once, as a power cut stops a board: SIGKILL to its whole process group
+  // (QEMU under the script too), nothing flushed or tidied. Done already when destroyed.
+  void kill_now();
 
   const std::string& port() const { return port_; }
   const std::string& description() const { return description_; }
