@@ -17,6 +17,7 @@ constexpr size_t kCommandLineCapacity = 512;  // the option and a path
 constexpr uint32_t kDecimalBase = 10;
 // Room for any int32_t in decimal and its NUL; for "host errno " and one.
 constexpr size_t kDecimalChars = 12, kReasonChars = 32;
+constexpr size_t kSizeTextChars = 128;  // the wrong size's sentence
 using DecimalText = char[kDecimalChars];
 using ReasonText = char[kReasonChars];
 
@@ -63,11 +64,6 @@ const char* reason(int32_t host_errno, ReasonText& out) {
   return out;
 }
 
-void refuse(const char* path, const char* what) {
-  say("qemu-head: --flash ", path, ": ");
-  say(what, ", so the head has no flash\n");
-}
-
 }  // namespace
 
 bool SemihostedFlash::open_from_command_line() {
@@ -85,50 +81,42 @@ bool SemihostedFlash::open_from_command_line() {
 }
 
 bool SemihostedFlash::open(const char* path) {
-  DecimalText number;
-  ReasonText why_text;
+  ReasonText why;
   bool created = false;
   file_ = sh::open(path, sh::OpenMode::read_write_binary);  // never truncates
   if (file_ == sh::kNoFile) {
-    const int32_t why = sh::host_errno();
-    if (why != kHostEnoent) {
-      refuse(path, reason(why, why_text));
-      return false;
-    }
+    const int32_t host_errno = sh::host_errno();
+    if (host_errno != kHostEnoent) return give_up(path, reason(host_errno, why));
     // Absent: a new flash, erased.
     file_ = sh::open(path, sh::OpenMode::create_read_write_binary);
-    if (file_ == sh::kNoFile) {
-      refuse(path, reason(sh::host_errno(), why_text));
-      return false;
-    }
+    if (file_ == sh::kNoFile) return give_up(path, reason(sh::host_errno(), why));
     created = true;
-    if (!fill_erased()) {
-      refuse(path, "could not be written erased");
-      sh::close(file_);
-      file_ = sh::kNoFile;
-      return false;
-    }
+    if (!fill_erased()) return give_up(path, "could not be written erased");
   }
   const int32_t length = sh::length(file_);
   if (length != static_cast<int32_t>(kFileBytes)) {
     // Not this flash (or another board's): read nothing, write nothing.
-    say("qemu-head: --flash ", path, ": ");
-    say(decimal(length, number), " bytes, not the ");
-    say(decimal(static_cast<int32_t>(kFileBytes), number), " of two ");
-    say(decimal(static_cast<int32_t>(kSectorBytes), number),
-        "-byte sectors (not a headkit flash file?), so the head has no flash\n");
-    sh::close(file_);
-    file_ = sh::kNoFile;
-    return false;
+    DecimalText number;
+    static char text[kSizeTextChars];
+    strcpy(text, decimal(length, number));
+    strcat(text, " bytes, not the ");
+    strcat(text, decimal(static_cast<int32_t>(kFileBytes), number));
+    strcat(text, " of two ");
+    strcat(text, decimal(static_cast<int32_t>(kSectorBytes), number));
+    strcat(text, "-byte sectors (not a headkit flash file?)");
+    return give_up(path, text);
   }
-  if (!sh::seek(file_, 0) || !sh::read(file_, image_, sizeof image_)) {
-    refuse(path, "could not be read");
-    sh::close(file_);
-    file_ = sh::kNoFile;
-    return false;
-  }
+  if (!sh::seek(file_, 0) || !sh::read(file_, image_, sizeof image_)) return give_up(path, "could not be read");
   say("qemu-head: configuration flash in ", path, created ? " (created erased)\n" : "\n");
   return true;
+}
+
+bool SemihostedFlash::give_up(const char* path, const char* what) {
+  if (is_open()) sh::close(file_);
+  file_ = sh::kNoFile;
+  say("qemu-head: --flash ", path, ": ");
+  say(what, ", so the head has no flash\n");
+  return false;
 }
 
 bool SemihostedFlash::fill_erased() {

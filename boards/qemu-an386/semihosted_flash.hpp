@@ -58,6 +58,8 @@ class SemihostedFlash final : public firmware::ConfigFlash {
   // Bytes [at, at + size) of the image into the file: false if the host refused.
   bool write_through(uint32_t at, uint32_t size);
   bool fill_erased();
+  // Closes the file (if open) and says why on QEMU's stderr: false, for open() to return.
+  bool give_up(const char* path, const char* what);
 
   semihosting::Handle file_ = semihosting::kNoFile;
   uint8_t image_[kFileBytes];  // sector 0 then sector 1, as in the file
