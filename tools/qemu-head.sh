@@ -93,11 +93,12 @@ for _ in $(seq 100); do
 done
 [[ -n "${port:-}" ]] || { cat "$log" >&2; echo "qemu-head: no pty from qemu-system-arm" >&2; exit 1; }
 # QEMU's output from the start (the image's semihosting lines among it) on stderr, as it
-# comes; the log is unlinked at once (tail reads it by its descriptor), so that nothing is
-# left behind when the script is killed outright.
+# comes, but its pty line (the port, said below); the log is unlinked at once (tail reads it
+# by its descriptor, and ends with QEMU), so that nothing is left behind when the script is
+# killed outright.
 exec 3<"$log"
 rm -f "$log"
-tail -n +1 -f --pid=$qemu <&3 >&2 &
+tail -n +1 -f --pid=$qemu <&3 | grep --line-buffered -v '^char device redirected to /dev/pts/' >&2 &
 forward=$!
 exec 3<&-
 echo "port: $port"
