@@ -68,7 +68,7 @@ void start_watchdog() {
 
 }  // namespace
 
-void HeadBoard::init(uint32_t loop_rate_hz) {
+void HeadBoard::init() {
   reset_cause_ = read_and_clear_reset_cause();
   bor_level_ = read_bor_level();
   clock_source_ = started_clock_source();
@@ -105,9 +105,10 @@ void HeadBoard::init(uint32_t loop_rate_hz) {
   start_encoder(reg::tim3(), board::kTimer16BitMax, pins::kIndexChannel[1]);  // extended to 32 bits in encoder_counts()
   start_encoder(reg::tim4(), board::kTimer16BitMax, pins::kIndexChannel[2]);
   link_.init();
-  start_tick(loop_rate_hz);
   start_watchdog();
 }
+
+void HeadBoard::start_ticks(uint32_t loop_rate_hz) { start_tick(loop_rate_hz); }
 
 uint32_t HeadBoard::periods() const { return g_periods; }
 

@@ -30,7 +30,13 @@ namespace headkit::stm32 {
 
 class HeadBoard final : public firmware::Board {
  public:
-  void init(uint32_t loop_rate_hz);
+  // The clocks' users, the pins, the bridges (inactive), the encoders, the link and the
+  // watchdog; not the tick.
+  void init();
+  // The tick at the loop rate the control core runs at: after the core is built, since it
+  // takes its rate from the saved configuration (a next-boot key) while it scans the flash,
+  // a scan that would otherwise run with the tick's count already climbing.
+  void start_ticks(uint32_t loop_rate_hz);
 
   // The tick interrupt's count, and the control time it implies.
   uint32_t periods() const;

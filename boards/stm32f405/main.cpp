@@ -13,12 +13,15 @@ int main() {
   // "Homing"; the inputs in docs/stm32f405.md, "Homing inputs").
   firmware::HeadConfig config = firmware::default_head_config("stm32f405");
   // A board nobody has brought up: until `headkit bringup` confirms each axis's motor and
-  // encoder direction, no loop closes (enable: wiring_unconfirmed). Kept in RAM for now:
-  // every reset asks again, until the configuration is stored on the board.
+  // encoder direction, no loop closes (enable: wiring_unconfirmed); a saved configuration
+  // holding the confirmed directions (config save after bringup) overrides this at boot.
   for (firmware::AxisConfig& axis : config.axes) axis.wiring_confirmed = false;
-  board.init(config.loop_rate_hz);
+  board.init();
   static firmware::HeadController core(board, config);
-  const uint32_t period_us = 1000000u / config.loop_rate_hz;
+  // The rate the core runs at: the saved loop rate, if a record holds one.
+  const uint32_t loop_rate_hz = core.config().loop_rate_hz;
+  board.start_ticks(loop_rate_hz);
+  const uint32_t period_us = 1000000u / loop_rate_hz;
   uint32_t done = board.periods();
   uint8_t bytes[64];
   for (;;) {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -217,6 +218,35 @@ TEST(CliConfig, ExportThenImportOnAnotherHeadGivesTheSameConfiguration) {
   ASSERT_EQ(imported.exit_code, 0) << imported.err;
   EXPECT_EQ(run(two + "--json config show").json(), original);
   std::remove(file.c_str());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliConfig, TuneApplySaveKeepsTheSuggestedGainsAcrossARestart) {
+  const std::string flash = temp_path("tune.bin"), plot = temp_path("tune.svg");
+  std::remove(flash.c_str());
+  nlohmann::json suggested;
+  {
+    Sim sim(flash);
+    ASSERT_EQ(sim("home").exit_code, 0);
+    const double default_kp = get_deg(sim, "az_left.velocity_kp_Nms");
+    // A bandwidth other than the shipped 1000 rad/s: gains the defaults are not.
+    const CliRun tune = sim("--json tune --axis az-left --bandwidth 600 --apply --save --output " + plot);
+    ASSERT_EQ(tune.exit_code, 0) << tune.err;
+    suggested = tune.json()["suggested_gains"];
+    EXPECT_EQ(tune.json()["saved"]["sequence"], 1);
+    EXPECT_GT(std::fabs(suggested["velocity_kp_Nms"].get<double>() - default_kp), 0.05 * default_kp);
+  }
+  Sim sim(flash);
+  // The wire's Q16 gains: within 1e-4 of each suggestion (or 2e-5 of a unit near zero).
+  for (const char* key : {"position_kp_per_s", "velocity_kp_Nms", "velocity_ki_Nm_per_rad", "acceleration_ff"}) {
+    const double want = suggested[key].get<double>();
+    EXPECT_NEAR(get_deg(sim, std::string("az_left.") + key), want, std::max(2e-5, 1e-4 * std::fabs(want))) << key;
+  }
+  std::remove(flash.c_str());
+  std::remove(plot.c_str());
 }
 
 }  // namespace

@@ -33,8 +33,8 @@ HeadConfig real_head() {
 
 // Where the real left eye sees a FLANGE point, with the head at `angles_deg`.
 Pixel seen_by_left_eye(const HeadConfig& real, const AxisAngles_deg& angles_deg, const Eigen::Vector3d& flange_mm) {
-  const RigidTransform cam =
-      cam_pos_transform(real.geometry(), Eye::left, deg_to_rad(angles_deg[0]), deg_to_rad(angles_deg[1]));
+  const RigidTransform cam = cam_pos_transform(real.geometry(), Eye::left, deg_to_rad(angles_deg[0]),
+                                               deg_to_rad(angles_deg[1]));
   return real.camera(Eye::left).intrinsics.project(cam.inverse().apply(flange_mm));
 }
 

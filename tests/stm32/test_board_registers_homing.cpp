@@ -26,7 +26,8 @@ class Stm32BoardHoming : public Stm32BoardRegisters {
  protected:
   void SetUp() override {
     Stm32BoardRegisters::SetUp();
-    board.init(10000);
+    board.init();
+    board.start_ticks(10000);
     // Reading CCRn clears CCnIF (RM0090 18.4.5); SR's capture flags are rc_w0.
     for (int axis = 0; axis < 3; ++axis) {
       const unsigned ch = pins::kIndexChannel[axis];

@@ -55,7 +55,10 @@ constexpr uint32_t kResetModer[3] = {0xA8000000u, 0x00000280u, 0};
 
 class Stm32BoardInit : public Stm32BoardRegisters {
  protected:
-  void init() { board.init(kLoopRate_hz); }
+  void init() {
+    board.init();
+    board.start_ticks(kLoopRate_hz);
+  }
   HeadBoard board;
 };
 

@@ -25,7 +25,8 @@ class Stm32BoardTiming : public Stm32BoardRegisters {
  protected:
   void SetUp() override {
     Stm32BoardRegisters::SetUp();
-    board.init(10000);
+    board.init();
+    board.start_ticks(10000);
   }
   HeadBoard board;
 };

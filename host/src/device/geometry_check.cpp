@@ -61,7 +61,7 @@ bool is_geometry_key(const protocol::ConfigKeyInfo& key) {
 }
 
 std::array<double, protocol::kGeometryKeyCount> geometry_values_of(const HeadGeometry& geometry,
-                                                                    const Intrinsics& camera) {
+                                                                   const Intrinsics& camera) {
   // What the fixed-point code takes (symmetric ranges, finite offsets, a valid camera).
   (void)to_fixed(geometry);
   (void)to_fixed(camera);
@@ -74,8 +74,8 @@ std::array<double, protocol::kGeometryKeyCount> geometry_values_of(const HeadGeo
   return values;
 }
 
-std::vector<GeometryDifference> geometry_differences(const protocol::GeometryReport& head,
-                                                     const HeadGeometry& geometry, const Intrinsics& camera) {
+std::vector<GeometryDifference> geometry_differences(const protocol::GeometryReport& head, const HeadGeometry& geometry,
+                                                     const Intrinsics& camera) {
   const auto host = geometry_values_of(geometry, camera);
   std::vector<GeometryDifference> out;
   for (size_t i = 0; i < protocol::kGeometryKeyCount; ++i) {

@@ -18,7 +18,7 @@
 namespace headkit::device {
 
 struct GeometryDifference {
-  std::string key;  // the configuration's name: "geometry.left_offset_mm", "camera.focal_px"
+  std::string key;                        // the configuration's name: "geometry.left_offset_mm", "camera.focal_px"
   double head_value = 0, host_value = 0;  // in the key's unit (mm, rad, px, px/deg)
 };
 
@@ -27,7 +27,7 @@ struct GeometryDifference {
 // symmetric about zero (it keeps a half-range), a value not finite or outside the key's
 // range.
 std::array<double, protocol::kGeometryKeyCount> geometry_values_of(const HeadGeometry& geometry,
-                                                                    const Intrinsics& camera);
+                                                                   const Intrinsics& camera);
 
 // One geometry or camera key's value (the key's unit) into the host's geometry or
 // camera: the inverse of geometry_values_of for that key (a half-range sets the range
@@ -37,18 +37,16 @@ void set_geometry_value(protocol::HeadKey key, double value, HeadGeometry& geome
 // The keys whose value on the head differs from the host's by more than the head's own
 // rounding (it holds lengths and pixels in Q16, angles in binary steps: far under 1e-5 of
 // a value, or of the unit near zero).
-std::vector<GeometryDifference> geometry_differences(const protocol::GeometryReport& head,
-                                                     const HeadGeometry& geometry, const Intrinsics& camera);
+std::vector<GeometryDifference> geometry_differences(const protocol::GeometryReport& head, const HeadGeometry& geometry,
+                                                     const Intrinsics& camera);
 
 // The head (one camera for both eyes) against the host's geometry and both its cameras.
 struct GeometryAgreement {
-  bool checked = false;    // false until compared: look() compares first
-  uint32_t head_hash = 0;  // the head's geometry_hash when compared
+  bool checked = false;                                   // false until compared: look() compares first
+  uint32_t head_hash = 0;                                 // the head's geometry_hash when compared
   std::vector<GeometryDifference> geometry;               // the geometry keys
   std::array<std::vector<GeometryDifference>, 2> camera;  // the camera keys against each eye's
-  bool agrees(Eye eye) const {
-    return checked && geometry.empty() && camera[eye == Eye::left ? 0 : 1].empty();
-  }
+  bool agrees(Eye eye) const { return checked && geometry.empty() && camera[eye == Eye::left ? 0 : 1].empty(); }
   // "" when both eyes agree; else every difference: "geometry.left_offset_mm: head -12.7,
   // host 7.3; camera.centre_x_px (left eye): head 256, host 300".
   std::string describe() const;

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// The host's head geometry at the command line against headkit-sim (docs/servo.md, "The
+// head's own geometry"): `--geometry FILE` compared with the head's on every connect (a
+// warning naming each key that differs), `look` refused until they agree, `config
+// push-geometry [--save]` making them agree and keeping it across a restart; a geometry
+// file it cannot take named before anything is sent.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_run.hpp"
+#include "device_process.hpp"
+
+namespace {
+
+using headkit::cli::DeviceProcess;
+using headkit::cli_test::CliRun;
+using headkit::cli_test::run;
+
+const bool g_defaults = [] {
+  setenv("HEADKIT_SIM", HEADKIT_SIM_DEFAULT, 0);
+  return true;
+}();
+
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "/headkit_geometry_" + std::to_string(getpid()) + "_" + name;
+}
+
+std::string written(const std::string& name, const std::string& text) {
+  const std::string path = temp_path(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct Sim {
+  explicit Sim(const std::string& flash) : process(DeviceProcess::Kind::sim, {"--flash", flash}) {}
+  CliRun operator()(const std::string& args) const { return run("--port " + process.port() + " " + args); }
+  DeviceProcess process;
+};
+
+bool warns(const CliRun& r) { return r.err.find("warning: the head's geometry differs") != std::string::npos; }
+
+TEST(CliGeometry, ConnectWarnsNamingTheKeysLookIsRefusedUntilPushGeometryAndASavedPushSurvivesARestart) {
+  const std::string flash = temp_path("flash.bin");
+  std::remove(flash.c_str());
+  const std::string file =
+      written("real.json", R"({"geometry.left_offset_mm": 12.3, "camera.centre_x_px": 270, "geometry.max_az_deg": 80})");
+  const std::string with = "--geometry " + file + " ";
+  {
+    Sim sim(flash);
+    const CliRun status = sim(with + "--json status");
+    ASSERT_EQ(status.exit_code, 0) << status.err;
+    EXPECT_TRUE(warns(status)) << status.err;
+    for (const char* key : {"geometry.left_offset_mm: head -12.7", "geometry.max_az_rad", "camera.centre_x_px (left eye)",
+                            "camera.centre_x_px (right eye)"}) {
+      EXPECT_NE(status.err.find(key), std::string::npos) << key << " in " << status.err;
+    }
+    EXPECT_NO_THROW((void)status.json());  // the warning is not on stdout
+    ASSERT_EQ(sim("home").exit_code, 0);
+    const CliRun refused = sim(with + "look 300 200");
+    EXPECT_NE(refused.exit_code, 0);
+    EXPECT_NE(refused.err.find("look is refused until they agree"), std::string::npos) << refused.err;
+
+    const CliRun push = sim(with + "--json config push-geometry");
+    ASSERT_EQ(push.exit_code, 0) << push.err;
+    EXPECT_EQ(push.json()["agrees"], true);
+    EXPECT_EQ(push.json()["keys"], 13);
+    EXPECT_TRUE(push.json()["saved"].is_null());
+    const CliRun agreed = sim(with + "look 300 200");
+    EXPECT_EQ(agreed.exit_code, 0) << agreed.err;
+    EXPECT_FALSE(warns(agreed)) << agreed.err;
+    // The report's values are now what differs.
+    EXPECT_TRUE(warns(sim("status")));
+    ASSERT_EQ(sim("disable").exit_code, 0);
+    const CliRun saved = sim(with + "--json config push-geometry --save");
+    ASSERT_EQ(saved.exit_code, 0) << saved.err;
+    EXPECT_EQ(saved.json()["saved"]["sequence"], 1);
+  }
+  {
+    Sim sim(flash);
+    const CliRun status = sim(with + "status");
+    ASSERT_EQ(status.exit_code, 0) << status.err;
+    EXPECT_FALSE(warns(status)) << status.err;
+    const CliRun get = sim("--json config get geometry.left_offset_mm");
+    EXPECT_NEAR(get.json()["value"].get<double>(), 12.3, 1e-4);
+  }
+  std::remove(flash.c_str());
+  std::remove(file.c_str());
+}
+
+TEST(CliGeometry, AGeometryFileItCannotTakeIsNamedAndNothingIsSent) {
+  DeviceProcess sim(DeviceProcess::Kind::sim);
+  struct Case {
+    const char* text;
+    const char* said;
+  };
+  for (const Case& c : {Case{R"({"alt.soft_min_deg": -30})", "'alt.soft_min_deg' is not a geometry or camera key"},
+                        Case{R"({"geometry.eye_mm": 3})", "no configuration key 'geometry.eye_mm'"},
+                        Case{R"({"camera.focal_px": "big"})", "camera.focal_px"},
+                        Case{R"({"camera.focal_px": 0.5})", "camera.focal_px"}, Case{"[1, 2]", "not a JSON object"},
+                        Case{"{", "is not JSON"}}) {
+    const std::string file = written("bad.json", c.text);
+    const CliRun r = run("--port " + sim.port() + " --geometry " + file + " config push-geometry");
+    EXPECT_NE(r.exit_code, 0) << c.text;
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.said), std::string::npos) << c.text << ": " << r.err;
+    std::remove(file.c_str());
+  }
+  // Nothing reached the head: it still holds the report's geometry.
+  const CliRun status = run("--port " + sim.port() + " status");
+  EXPECT_FALSE(warns(status)) << status.err;
+  const CliRun missing = run("--port " + sim.port() + " --geometry /nonexistent/head.json status");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.err.find("cannot read /nonexistent/head.json"), std::string::npos) << missing.err;
+}
+
+}  // namespace
