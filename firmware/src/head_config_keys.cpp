@@ -20,6 +20,33 @@ constexpr double kCameraQ24PerPixelPerDegree = 1099511627776.0 / 360.0;
 // The kinds of axis keys (the field's number, high nibble).
 enum class AxisKind : uint8_t { gains = 0x0, soft = 0x1, saccades = 0x2, wiring = 0x3, homing = 0x4 };
 constexpr AxisKind kind_of(AxisField f) { return static_cast<AxisKind>(static_cast<uint8_t>(f) >> 4); }
+constexpr size_t kAxisKindCount = 5;
+// The boot load's order: the saccade limits before the soft limits checked with them.
+constexpr AxisKind kAxisKindsInLoadOrder[] = {AxisKind::gains, AxisKind::saccades, AxisKind::soft, AxisKind::wiring,
+                                              AxisKind::homing};
+// A field of each kind, by the kind's number: what check_axis_change is asked with.
+constexpr AxisField kKindField[kAxisKindCount] = {AxisField::position_kp_per_s, AxisField::soft_min_rad,
+                                                  AxisField::max_velocity_rad_s, AxisField::motor_sign,
+                                                  AxisField::homing_method};
+static_assert(kind_of(kKindField[0]) == AxisKind::gains && kind_of(kKindField[1]) == AxisKind::soft &&
+                  kind_of(kKindField[2]) == AxisKind::saccades && kind_of(kKindField[3]) == AxisKind::wiring &&
+                  kind_of(kKindField[4]) == AxisKind::homing,
+              "kKindField[k] is of kind k");
+
+// One kind's fields from `from` into `to`.
+void copy_kind(AxisKind kind, const AxisConfig& from, AxisConfig& to) {
+  switch (kind) {
+    case AxisKind::gains: to.gains = from.gains; break;
+    case AxisKind::soft: to.soft = from.soft; break;
+    case AxisKind::saccades: to.motion = from.motion; break;
+    case AxisKind::wiring:
+      to.motor_direction = from.motor_direction;
+      to.encoder.direction = from.encoder.direction;
+      to.wiring_confirmed = from.wiring_confirmed;
+      break;
+    case AxisKind::homing: to.homing = from.homing; break;
+  }
+}
 
 uint32_t bits_of(float v) { return config_bits(v); }
 uint32_t bits_of(int32_t v) { return config_bits(v); }
@@ -244,6 +271,15 @@ void HeadController::load_saved_configuration(HeadConfig& staged) {
     st.record_bytes = static_cast<uint16_t>(r.size_bytes());
     st.sector_used_bytes = store_.used_bytes(r.sector);
     st.keys_unknown = values.unknown;
+    // Never trust flash: a value outside its key's range is not applied (the board's
+    // default stays) and is counted. The head's keys are taken one by one; an axis's keys
+    // kind by kind (gains, saccade limits, soft limits, wiring, homing), each kind checked
+    // as a whole by its message's check: a record was consistent when it was saved, and a
+    // key checked against the defaults of its fellows (a lower velocity gain against the
+    // default integral gain) would be refused and leave a mix no one saved.
+    AxisConfig candidate[kAxisCount];
+    uint16_t in_range[kAxisCount][kAxisKindCount] = {};
+    for (int a = 0; a < kAxisCount; ++a) candidate[a] = staged.axes[a];
     for (size_t i = 0; i < kConfigKeyCount; ++i) {
       const ConfigKeyInfo& info = kConfigKeyTable.keys[i];
       if (!values.present(i)) {
@@ -251,22 +287,31 @@ void HeadController::load_saved_configuration(HeadConfig& staged) {
         continue;
       }
       const uint32_t v = values.value(i);
-      // Never trust flash: a value outside its key's range, or one its message's checks
-      // refuse, is not applied (the board's default stays) and is counted.
-      bool ok = config_value_in_range(info, v);
-      const int axis = axis_of_key(info.id);
-      if (ok && axis < 0) {
-        write_head_key(staged, static_cast<HeadKey>(info.id), v);
-      } else if (ok) {
-        AxisConfig c = staged.axes[axis];
-        write_axis_field(c, field_of_key(info.id), v);
-        ok = check_axis_change(axis, field_of_key(info.id), c, staged.loop_rate_hz) == NakReason{};
-        if (ok) staged.axes[axis] = c;
-      }
-      if (ok) {
-        ++st.keys_applied;
-      } else {
+      if (!config_value_in_range(info, v)) {
         ++st.keys_refused;
+        continue;
+      }
+      const int axis = axis_of_key(info.id);
+      if (axis < 0) {
+        write_head_key(staged, static_cast<HeadKey>(info.id), v);
+        ++st.keys_applied;
+        continue;
+      }
+      write_axis_field(candidate[axis], field_of_key(info.id), v);
+      ++in_range[axis][static_cast<uint8_t>(kind_of(field_of_key(info.id)))];
+    }
+    for (int a = 0; a < kAxisCount; ++a) {
+      for (const AxisKind kind : kAxisKindsInLoadOrder) {
+        const uint16_t keys = in_range[a][static_cast<uint8_t>(kind)];
+        if (keys == 0) continue;
+        AxisConfig trial = staged.axes[a];  // what is taken so far, with this kind's values
+        copy_kind(kind, candidate[a], trial);
+        if (check_axis_change(a, kKindField[static_cast<uint8_t>(kind)], trial, staged.loop_rate_hz) == NakReason{}) {
+          staged.axes[a] = trial;
+          st.keys_applied = static_cast<uint16_t>(st.keys_applied + keys);
+        } else {
+          st.keys_refused = static_cast<uint16_t>(st.keys_refused + keys);
+        }
       }
     }
   }

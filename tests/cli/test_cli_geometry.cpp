@@ -47,16 +47,16 @@ bool warns(const CliRun& r) { return r.err.find("warning: the head's geometry di
 TEST(CliGeometry, ConnectWarnsNamingTheKeysLookIsRefusedUntilPushGeometryAndASavedPushSurvivesARestart) {
   const std::string flash = temp_path("flash.bin");
   std::remove(flash.c_str());
-  const std::string file =
-      written("real.json", R"({"geometry.left_offset_mm": 12.3, "camera.centre_x_px": 270, "geometry.max_az_deg": 80})");
+  const std::string file = written(
+      "real.json", R"({"geometry.left_offset_mm": 12.3, "camera.centre_x_px": 270, "geometry.max_az_deg": 80})");
   const std::string with = "--geometry " + file + " ";
   {
     Sim sim(flash);
     const CliRun status = sim(with + "--json status");
     ASSERT_EQ(status.exit_code, 0) << status.err;
     EXPECT_TRUE(warns(status)) << status.err;
-    for (const char* key : {"geometry.left_offset_mm: head -12.7", "geometry.max_az_rad", "camera.centre_x_px (left eye)",
-                            "camera.centre_x_px (right eye)"}) {
+    for (const char* key : {"geometry.left_offset_mm: head -12.7", "geometry.max_az_rad",
+                            "camera.centre_x_px (left eye)", "camera.centre_x_px (right eye)"}) {
       EXPECT_NE(status.err.find(key), std::string::npos) << key << " in " << status.err;
     }
     EXPECT_NO_THROW((void)status.json());  // the warning is not on stdout

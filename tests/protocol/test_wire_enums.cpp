@@ -32,7 +32,7 @@ TEST(WireEnums, EveryValueHasItsNameAndAnythingElseIsUnknown) {
   EXPECT_EQ(kLastNakReason, static_cast<uint8_t>(NakReason::no_flash));
   EXPECT_STREQ(nak_name(static_cast<uint8_t>(NakReason::unknown_key)), "unknown_key");
   EXPECT_STREQ(config_origin_name(static_cast<uint8_t>(ConfigOrigin::migrated)), "migrated");
-  EXPECT_EQ(kFaultCodeCount, 15);
+  EXPECT_EQ(kFaultCodeCount, 16);  // the telemetry flags' 16 bits are all taken (issue 14: geometry_mismatch)
   // Names are unique within each table (the host keys its tallies and JSON by them).
   for (const auto* table : {static_cast<const EnumName*>(kFaultCodeNames)}) {
     for (int i = 0; i < kFaultCodeCount; ++i) {

@@ -42,6 +42,7 @@ class SimDriver {
   std::vector<ConfigSaved> config_saves;      // answers to ConfigSave
   std::vector<ConfigStatus> config_statuses;  // answers to ConfigStatusRequest
   std::vector<HomeReport> homings;            // the ends of homing, axis by axis
+  std::vector<GeometryReport> geometries;     // answers to GeometryRequest
   Nak last_nak{};
 
   // Sends a command, runs one tick, and says whether it was acknowledged.
@@ -196,6 +197,7 @@ class SimDriver {
       take_reply(id, config_values);
       take_reply(id, config_saves);
       take_reply(id, config_statuses);
+      take_reply(id, geometries);
       if (id == Telemetry::kId) {
         Telemetry t;
         if (decode_payload(decoder_.payload(), decoder_.payload_size(), t) == DecodeError::none) telemetry.push_back(t);

@@ -225,6 +225,53 @@ TEST(ConfigOnTheHead, ValuesInFlashOutsideTheirRangeOrRefusedByTheChecksAreCount
   EXPECT_EQ(c.faults(), 0);
 }
 
+// What `tune --apply --save` saves: gains for another bandwidth, a lower velocity gain
+// with the integral gain that goes with it. Checked key by key against the defaults of its
+// fellows, the velocity gain alone was refused at boot and the integral gain taken: a mix
+// no one saved (the CLI's CliConfig.TuneApplySave... found it).
+TEST(ConfigOnTheHead, GainsConsistentOnlyAsASetAreLoadedAsTheSetNeverAsAMix) {
+  const firmware::HeadConfig board = firmware::with_absolute_encoders(firmware::default_head_config("sim"));
+  for (float bandwidth_rad_s : {200.0f, 400.0f, 600.0f, 800.0f}) {
+    Head h;
+    const int axis = 1;
+    const drive::AxisGains g = drive::tune_for(board.axes[axis].model, bandwidth_rad_s);
+    write_record(h.flash,
+                 {{axis_key(axis, AxisField::position_kp_per_s), config_bits(g.position_kp_per_s)},
+                  {axis_key(axis, AxisField::velocity_kp_Nms), config_bits(g.velocity_kp_Nms)},
+                  {axis_key(axis, AxisField::velocity_ki_Nm_per_rad), config_bits(g.velocity_ki_Nm_per_rad)},
+                  {axis_key(axis, AxisField::acceleration_ff), config_bits(g.acceleration_ff)},
+                  {axis_key(axis, AxisField::integrator_limit_Nm), config_bits(g.integrator_limit_Nm)}},
+                 ConfigStore::kFormatVersion, 2);
+    h.reboot();
+    const ConfigStatus st = h.status();
+    EXPECT_EQ(st.keys_applied, 5) << bandwidth_rad_s << " rad/s";
+    EXPECT_EQ(st.keys_refused, 0) << bandwidth_rad_s << " rad/s";
+    const drive::AxisGains& running = h.d.head.core().axis_config(axis).gains;
+    EXPECT_EQ(running.velocity_kp_Nms, g.velocity_kp_Nms);
+    EXPECT_EQ(running.velocity_ki_Nm_per_rad, g.velocity_ki_Nm_per_rad);
+    EXPECT_EQ(running.integrator_limit_Nm, g.integrator_limit_Nm);
+  }
+}
+
+// A set whose whole the checks refuse is refused whole: the defaults of all its keys stay.
+TEST(ConfigOnTheHead, AGainSetRefusedAsAWholeLeavesEveryGainOfThatAxisAtItsDefault) {
+  const firmware::HeadConfig board = firmware::with_absolute_encoders(firmware::default_head_config("sim"));
+  Head h;
+  const drive::AxisGains tuned = drive::tune_for(board.axes[2].model, 600.0f);
+  write_record(h.flash,
+               {{axis_key(2, AxisField::velocity_kp_Nms), config_bits(1000.0f)},  // unstable with anything
+                {axis_key(2, AxisField::velocity_ki_Nm_per_rad), config_bits(tuned.velocity_ki_Nm_per_rad)},
+                {axis_key(0, AxisField::soft_min_rad), config_bits(-0.3f)}},
+               ConfigStore::kFormatVersion, 2);
+  h.reboot();
+  const ConfigStatus st = h.status();
+  EXPECT_EQ(st.keys_applied, 1);
+  EXPECT_EQ(st.keys_refused, 2);
+  const drive::AxisGains& running = h.d.head.core().axis_config(2).gains;
+  EXPECT_EQ(running.velocity_kp_Nms, board.axes[2].gains.velocity_kp_Nms);
+  EXPECT_EQ(running.velocity_ki_Nm_per_rad, board.axes[2].gains.velocity_ki_Nm_per_rad);
+}
+
 TEST(ConfigOnTheHead, AFormat1RecordBootsMigratedAndTheRestTakeTheDefaults) {
   const firmware::HeadConfig board = firmware::with_absolute_encoders(firmware::default_head_config("sim"));
   Head h;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "seeded_rng.hpp"
 #include "sim_driver.hpp"
 
 namespace headkit::servo_test {
@@ -301,6 +302,7 @@ TEST(Supervisor, APixelTargetIsCentredThroughTheSharedFixedPointCode) {
   f.eye = 1;
   f.pixel_x = static_cast<int32_t>(300.0 * 65536);  // 45 px right of the centre (255)
   f.pixel_y = static_cast<int32_t>(200.0 * 65536);  // 55 px up
+  f.geometry_hash = d.head.core().geometry_hash();  // the host found the head's geometry agreeing
   fx::Angle alt, az;
   fx::centre_pixel(fx::Camera::report(),
                    fx::Angle{static_cast<uint32_t>(steps_of_deg(deg_of_rad(d.head.core().position_rad(0))))},
@@ -313,6 +315,56 @@ TEST(Supervisor, APixelTargetIsCentredThroughTheSharedFixedPointCode) {
   EXPECT_GT(az.to_degrees(), 2.0);                                       // right of centre: the eye turns right
   EXPECT_GT(alt.to_degrees(), 2.0);                                      // above it: the head tilts up
   EXPECT_NEAR(deg_of_rad(d.head.plant(1).load_angle_rad()), 0.0, 0.02);  // the other eye stays
+}
+
+TEST(Supervisor, APixelTargetForAnotherGeometryIsRefusedWithItsOwnEventAndNothingMoves) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.enable_all());
+  d.run_ms(10);
+  std::mt19937_64 rng = headkit::test::make_rng(31);
+  for (int i = 0; i < 20; ++i) {
+    FixationTarget f;
+    f.eye = static_cast<uint8_t>(i % 2);
+    f.pixel_x = static_cast<int32_t>(headkit::test::uniform(rng, 150.0, 360.0) * 65536);
+    f.pixel_y = static_cast<int32_t>(headkit::test::uniform(rng, 150.0, 360.0) * 65536);
+    f.geometry_hash = d.head.core().geometry_hash() ^ (1u << (i % 32));  // one bit off
+    const size_t reports = d.faults.size();
+    d.setpoint(f);
+    d.run_ms(20);
+    ASSERT_EQ(d.faults.size(), reports + 1);
+    EXPECT_EQ(d.faults.back().code, static_cast<uint8_t>(FaultCode::geometry_mismatch));
+    EXPECT_EQ(static_cast<uint32_t>(d.faults.back().detail), d.head.core().geometry_hash());
+  }
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(d.head.core().state(a), AxisState::holding);
+    EXPECT_NEAR(deg_of_rad(d.head.plant(a).load_angle_rad()), 0.0, 0.02) << a;
+  }
+}
+
+TEST(Supervisor, TheGeometryReportIsEveryGeometryKeyAsConfigGetReadsItAndItsHashFollowsAConfigSet) {
+  SimDriver d;
+  d.handshake();
+  ASSERT_TRUE(d.command(GeometryRequest{}));
+  ASSERT_EQ(d.geometries.size(), 1u);
+  const GeometryReport before = d.geometries.back();
+  EXPECT_EQ(before.hash, d.head.core().geometry_hash());
+  EXPECT_EQ(before.hash, geometry_hash(before.values));
+  for (size_t i = 0; i < kGeometryKeyCount; ++i) {
+    EXPECT_EQ(before.values[i], d.head.core().config_value(static_cast<uint16_t>(kGeometryKeys[i]))) << i;
+  }
+  // Each key changes the hash; setting it back restores it.
+  for (size_t i = 0; i < kGeometryKeyCount; ++i) {
+    const uint16_t key = static_cast<uint16_t>(kGeometryKeys[i]);
+    ConfigSet set;
+    set.key = key;
+    set.value = config_bits(config_real(before.values[i]) * 1.01f + 0.5f);
+    ASSERT_TRUE(d.command(set)) << i;
+    EXPECT_NE(d.head.core().geometry_hash(), before.hash) << i;
+    set.value = before.values[i];
+    ASSERT_TRUE(d.command(set)) << i;
+    EXPECT_EQ(d.head.core().geometry_hash(), before.hash) << i;
+  }
 }
 
 TEST(Supervisor, TelemetryWaitsWhileTheSerialPortIsBackedUpAndKeepsItsEvents) {

@@ -108,7 +108,7 @@ GeometryAgreement compare_geometry(const protocol::GeometryReport& head, const H
 
 std::string GeometryAgreement::describe() const {
   std::ostringstream m;
-  m.precision(9);
+  m.precision(6);  // beyond the head's own rounding (a float of Q16), not into it
   const char* sep = "";
   auto one = [&](const GeometryDifference& d, const char* eye) {
     m << sep << d.key << eye << ": head " << d.head_value << ", host " << d.host_value;
