@@ -13,7 +13,8 @@ set(HEADKIT_STM32_IMAGE_HSE12 "${PROJECT_SOURCE_DIR}/build/arm-cortex-m4-hse12/b
 set(HEADKIT_STM32_IMAGE_HSE25 "${PROJECT_SOURCE_DIR}/build/arm-cortex-m4-hse25/boards/stm32f405/headkit_head_stm32f405.elf"
     CACHE FILEPATH "The STM32F405 image built for a 25 MHz crystal")
 add_executable(headkit_stm32_emulator_tests test_stm32_emulator.cpp test_stm32_boot.cpp test_stm32_safety.cpp
-                                            test_stm32_closed_loop.cpp test_stm32_flash.cpp test_stm32_homing.cpp)
+                                            test_stm32_closed_loop.cpp test_stm32_flash.cpp test_stm32_homing.cpp
+                                            test_stm32_loop_rate.cpp)
 target_link_libraries(headkit_stm32_emulator_tests PRIVATE headkit_stm32_emulator GTest::gtest_main)
 target_include_directories(headkit_stm32_emulator_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_compile_definitions(headkit_stm32_emulator_tests PRIVATE HEADKIT_STM32_IMAGE_DEFAULT="${HEADKIT_STM32_IMAGE}"

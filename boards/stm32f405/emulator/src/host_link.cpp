@@ -34,7 +34,10 @@ void HostLink::poll() {
       if (decode_payload(p, n, r) == DecodeError::none) homings.push_back(r);
     } else if (id == Stats::kId) {
       Stats s;
-      if (decode_payload(p, n, s) == DecodeError::none) stats = s;
+      if (decode_payload(p, n, s) == DecodeError::none) {
+        stats = s;
+        stats_time_us = decoder_.header().time_us;
+      }
     }
   }
 }

@@ -57,6 +57,9 @@ class HostLink {
   std::vector<protocol::PulseReport> pulses;
   std::vector<protocol::HomeReport> homings;
   std::optional<protocol::Stats> stats;
+  // The stats frame's 24-bit stamp: the head's control time when it answered (the control
+  // time of its latest tick, as the firmware stamps everything it sends).
+  uint32_t stats_time_us = 0;
   const protocol::FrameCounters& counters() const { return decoder_.counters(); }
   static constexpr double kDefaultTimeout_s = 0.05;
 
