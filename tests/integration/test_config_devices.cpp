@@ -28,8 +28,8 @@ namespace {
 
 using protocol::ConfigOrigin;
 
-constexpr size_t kFlashFileBytes = 2 * 16 * 1024;  // two 16 KiB sectors
-constexpr uint16_t kTelemetry_hz = 100;            // the configuration needs none: a quiet link
+constexpr size_t kFlashFileBytes = size_t{2} * 16 * 1024;  // two 16 KiB sectors
+constexpr uint16_t kTelemetry_hz = 100;                    // the configuration needs none: a quiet link
 const std::string kGain = "az_left.velocity_ki_Nm_per_rad";
 
 // The file's bytes; none for a path that is no regular file (a folder, nothing).

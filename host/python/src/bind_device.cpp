@@ -63,6 +63,17 @@ py::dict agreement_dict(const device::GeometryAgreement& a) {
   return d;
 }
 
+// A geometry exchange with the head, run without the GIL, as agreement_dict.
+template <class Exchange>
+py::dict agreement_after(Exchange&& exchange) {
+  device::GeometryAgreement a;
+  {
+    py::gil_scoped_release u;
+    a = exchange();
+  }
+  return agreement_dict(a);
+}
+
 py::dict recording_dict(const std::vector<device::TelemetrySample>& samples) {
   const auto n = static_cast<Eigen::Index>(samples.size());
   Array time({static_cast<py::ssize_t>(n)});
@@ -218,27 +229,13 @@ void bind_device(py::module_& m) {
           "centre a pixel in one eye; the target (alt, az_left, az_right), radians")
       .def(
           "check_geometry",
-          [](HeadClient& h, const HeadConfig& host) {
-            device::GeometryAgreement a;
-            {
-              py::gil_scoped_release u;
-              a = h.check_geometry(host);
-            }
-            return agreement_dict(a);
-          },
+          [](HeadClient& h, const HeadConfig& host) { return agreement_after([&] { return h.check_geometry(host); }); },
           py::arg("head_config") = HeadConfig(),
           "the head's geometry and camera against head_config's (the report's by default): agrees (left, right), "
           "geometry_hash, differences [{key, head, host, eye}]; look() needs the eye to agree")
       .def(
           "push_geometry",
-          [](HeadClient& h, const HeadConfig& host) {
-            device::GeometryAgreement a;
-            {
-              py::gil_scoped_release u;
-              a = h.push_geometry(host);
-            }
-            return agreement_dict(a);
-          },
+          [](HeadClient& h, const HeadConfig& host) { return agreement_after([&] { return h.push_geometry(host); }); },
           py::arg("head_config"),
           "set the head's geometry and camera keys to head_config's (one camera for both eyes), then check again")
       .def(
