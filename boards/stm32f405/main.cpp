@@ -21,8 +21,9 @@ int main() {
   // The rate the core runs at: the saved loop rate, if a record holds one.
   const uint32_t loop_rate_hz = core.config().loop_rate_hz;
   board.start_ticks(loop_rate_hz);
-  const uint32_t period_us = 1000000u / loop_rate_hz;
+  constexpr uint64_t kUsPerSecond = 1000000u;
   uint32_t done = board.periods();
+  uint64_t ticks_run = done;
   uint8_t bytes[64];
   for (;;) {
     // At most one ring's worth of bytes between ticks, however fast they come.
@@ -35,7 +36,11 @@ int main() {
       continue;
     }
     ++done;
-    board.set_control_time(done * period_us);
+    ++ticks_run;
+    // Exact for a rate that does not divide 1 MHz (7 kHz: 142.857 us a tick), where a
+    // whole-us period would run the control clock 0.6 % slow; from a 64-bit count, so the
+    // 32-bit us clock wraps as one clock (never a jump when a 32-bit tick count would).
+    board.set_control_time(static_cast<uint32_t>(ticks_run * kUsPerSecond / loop_rate_hz));
     board.set_busy_pin(true);
     core.tick();
     board.set_busy_pin(false);

@@ -279,6 +279,7 @@ void HeadController::load_saved_configuration(HeadConfig& staged) {
     // default integral gain) would be refused and leave a mix no one saved.
     AxisConfig candidate[kAxisCount];
     uint16_t in_range[kAxisCount][kAxisKindCount] = {};
+    bool kind_refused[kAxisCount][kAxisKindCount] = {};  // a key of it out of range: the kind is refused whole
     for (int a = 0; a < kAxisCount; ++a) candidate[a] = staged.axes[a];
     for (size_t i = 0; i < kConfigKeyCount; ++i) {
       const ConfigKeyInfo& info = kConfigKeyTable.keys[i];
@@ -287,11 +288,14 @@ void HeadController::load_saved_configuration(HeadConfig& staged) {
         continue;
       }
       const uint32_t v = values.value(i);
+      const int axis = axis_of_key(info.id);
       if (!config_value_in_range(info, v)) {
+        // A confirmed wiring beside a motor sign that is no sign must not confirm the
+        // default sign: the whole kind keeps its defaults.
+        if (axis >= 0) kind_refused[axis][static_cast<uint8_t>(kind_of(field_of_key(info.id)))] = true;
         ++st.keys_refused;
         continue;
       }
-      const int axis = axis_of_key(info.id);
       if (axis < 0) {
         write_head_key(staged, static_cast<HeadKey>(info.id), v);
         ++st.keys_applied;
@@ -304,6 +308,10 @@ void HeadController::load_saved_configuration(HeadConfig& staged) {
       for (const AxisKind kind : kAxisKindsInLoadOrder) {
         const uint16_t keys = in_range[a][static_cast<uint8_t>(kind)];
         if (keys == 0) continue;
+        if (kind_refused[a][static_cast<uint8_t>(kind)]) {
+          st.keys_refused = static_cast<uint16_t>(st.keys_refused + keys);
+          continue;
+        }
         AxisConfig trial = staged.axes[a];  // what is taken so far, with this kind's values
         copy_kind(kind, candidate[a], trial);
         if (check_axis_change(a, kKindField[static_cast<uint8_t>(kind)], trial, staged.loop_rate_hz) == NakReason{}) {

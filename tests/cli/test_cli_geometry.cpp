@@ -75,6 +75,10 @@ TEST(CliGeometry, ConnectWarnsNamingTheKeysLookIsRefusedUntilPushGeometryAndASav
     EXPECT_FALSE(warns(agreed)) << agreed.err;
     // The report's values are now what differs.
     EXPECT_TRUE(warns(sim("status")));
+    // --save with an axis enabled: refused before anything is pushed.
+    const CliRun enabled = sim(with + "config push-geometry --save");
+    EXPECT_NE(enabled.exit_code, 0);
+    EXPECT_NE(enabled.err.find("--save needs every axis disabled"), std::string::npos) << enabled.err;
     ASSERT_EQ(sim("disable").exit_code, 0);
     const CliRun saved = sim(with + "--json config push-geometry --save");
     ASSERT_EQ(saved.exit_code, 0) << saved.err;
@@ -113,9 +117,22 @@ TEST(CliGeometry, AGeometryFileItCannotTakeIsNamedAndNothingIsSent) {
   // Nothing reached the head: it still holds the report's geometry.
   const CliRun status = run("--port " + sim.port() + " status");
   EXPECT_FALSE(warns(status)) << status.err;
-  const CliRun missing = run("--port " + sim.port() + " --geometry /nonexistent/head.json status");
-  EXPECT_NE(missing.exit_code, 0);
-  EXPECT_NE(missing.err.find("cannot read /nonexistent/head.json"), std::string::npos) << missing.err;
+  // A command goes on with a warning when the geometry cannot be compared; look and the
+  // push, which go by it, stop; an e-stop asks nothing first.
+  const std::string missing = " --geometry /nonexistent/head.json ";
+  const CliRun status_missing = run("--port " + sim.port() + missing + "status");
+  EXPECT_EQ(status_missing.exit_code, 0) << status_missing.err;
+  EXPECT_NE(status_missing.err.find("was not compared with the host's: cannot read /nonexistent/head.json"),
+            std::string::npos)
+      << status_missing.err;
+  for (const char* command : {"look 300 200", "config push-geometry"}) {
+    const CliRun r = run("--port " + sim.port() + missing + command);
+    EXPECT_NE(r.exit_code, 0) << command;
+    EXPECT_NE(r.err.find("cannot read /nonexistent/head.json"), std::string::npos) << command << ": " << r.err;
+  }
+  const CliRun stop = run("--port " + sim.port() + missing + "stop");
+  EXPECT_EQ(stop.exit_code, 0) << stop.err;
+  EXPECT_EQ(stop.err.find("geometry"), std::string::npos) << stop.err;
 }
 
 }  // namespace

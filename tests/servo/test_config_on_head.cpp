@@ -253,6 +253,27 @@ TEST(ConfigOnTheHead, GainsConsistentOnlyAsASetAreLoadedAsTheSetNeverAsAMix) {
   }
 }
 
+// A kind with a key out of range is refused whole: a confirmed wiring beside an encoder
+// sign that is no sign must not confirm the motor sign saved with it against the default.
+TEST(ConfigOnTheHead, AKindWithAKeyOutOfRangeKeepsTheDefaultsOfAllItsKeys) {
+  const firmware::HeadConfig board = firmware::with_absolute_encoders(firmware::default_head_config("sim"));
+  Head h;
+  write_record(h.flash,
+               {{axis_key(1, AxisField::motor_sign), config_bits(int32_t{-board.axes[1].motor_direction})},
+                {axis_key(1, AxisField::encoder_sign), config_bits(int32_t{7})},  // no sign
+                {axis_key(1, AxisField::wiring_confirmed), 1u},
+                {axis_key(1, AxisField::soft_min_rad), config_bits(-0.3f)}},  // another kind: taken
+               ConfigStore::kFormatVersion, 2);
+  h.reboot();
+  const ConfigStatus st = h.status();
+  EXPECT_EQ(st.keys_applied, 1);
+  EXPECT_EQ(st.keys_refused, 3);
+  const firmware::HeadController& c = h.d.head.core();
+  EXPECT_EQ(c.config().axes[1].motor_direction, board.axes[1].motor_direction);
+  EXPECT_EQ(c.config().axes[1].encoder.direction, board.axes[1].encoder.direction);
+  EXPECT_EQ(c.axis_config(1).soft.min_rad, -0.3f);
+}
+
 // A set whose whole the checks refuse is refused whole: the defaults of all its keys stay.
 TEST(ConfigOnTheHead, AGainSetRefusedAsAWholeLeavesEveryGainOfThatAxisAtItsDefault) {
   const firmware::HeadConfig board = firmware::with_absolute_encoders(firmware::default_head_config("sim"));

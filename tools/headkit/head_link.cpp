@@ -17,7 +17,7 @@ std::unique_ptr<DeviceProcess>& started_device() {
 
 }  // namespace
 
-std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz) {
+std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz, GeometryCheck check) {
   std::string port = ctx.port;
   bool started = false;
   if (ctx.sim || ctx.qemu) {
@@ -35,18 +35,21 @@ std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t te
   // A simulator started for this one command powered up somewhere, and nobody else can
   // home it: it is homed here. A head on --port is homed by `headkit home`, once.
   if (started) head->home();
-  warn_unless_geometry_agrees(ctx, *head);
+  if (check == GeometryCheck::warn) warn_unless_geometry_agrees(ctx, *head);
   return head;
 }
 
 void warn_unless_geometry_agrees(const Context& ctx, device::HeadClient& head) {
-  const HeadConfig host = host_geometry(ctx);
   device::GeometryAgreement a;
   try {
-    a = head.check_geometry(host);
+    a = head.check_geometry(host_geometry(ctx));
   } catch (const device::CommandRefused& e) {
     if (e.reason() == protocol::NakReason::schema_mismatch) return;  // the head says so on every command
-    throw;
+    std::cerr << "headkit: warning: the head's geometry was not compared with the host's: " << e.what() << "\n";
+    return;
+  } catch (const Error& e) {
+    std::cerr << "headkit: warning: the head's geometry was not compared with the host's: " << e.what() << "\n";
+    return;
   }
   if (a.agrees(Eye::left) && a.agrees(Eye::right)) return;
   std::cerr << "headkit: warning: the head's geometry differs from the host's" +

@@ -13,11 +13,19 @@
 
 namespace headkit::cli {
 
+// Whether connect_head() compares the head's geometry with the host's: every command but
+// those that must act at once (stop, disable, enable: nothing may stand before an e-stop)
+// and those that compare it themselves (look, config push-geometry).
+enum class GeometryCheck { warn, skip };
+
 // InvalidArgument naming --port / --sim / --qemu when the context names no head.
-std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz);
+std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t telemetry_hz,
+                                                 GeometryCheck check = GeometryCheck::warn);
 // Compares the head's geometry with the host's (host_geometry.hpp), as connect_head()
-// does: a warning on stderr naming the keys that differ (nothing for a head of another
-// schema, which refuses the question; every command says so).
+// does: a warning on stderr naming the keys that differ, or saying why they could not be
+// compared (a geometry file it cannot take, no answer); never an error, so the command
+// goes on. Nothing for a head of another schema, which refuses the question (every
+// command says so).
 void warn_unless_geometry_agrees(const Context& ctx, device::HeadClient& head);
 // What connect_head() talks to, in words (the simulator started, or the port).
 std::string connected_head_description(const Context& ctx);

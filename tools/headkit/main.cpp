@@ -102,7 +102,8 @@ int run(int argc, char** argv) {
   app.add_option("--geometry", ctx.geometry_file,
                  "the host's head geometry and camera: a JSON file of geometry.* and camera.* keys (as `config "
                  "export` names them); the report's values without it. Compared with the head's on connect; `look` "
-                 "needs them to agree, `config push-geometry` sends them");
+                 "needs them to agree, `config push-geometry` sends them (fixate, track and session aim by the "
+                 "report's geometry still)");
   port->excludes(sim)->excludes(qemu);
   sim->excludes(qemu);
 

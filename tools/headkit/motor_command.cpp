@@ -17,7 +17,7 @@ void add_motor_command(CLI::App& app, Context& ctx, const char* name, const char
   if (takes_axis) cmd->add_option("--axis", *axes, "all | alt | az-left | az-right");
   cmd->callback([&ctx, axes, action] {
     const uint8_t mask = axis_mask_named(*axes);
-    auto head = connect_head(ctx, 200);
+    auto head = connect_head(ctx, 200, GeometryCheck::skip);  // an e-stop goes first
     ctx.print(StatusResult{action(*head, mask)});
   });
 }

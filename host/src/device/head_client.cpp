@@ -257,9 +257,11 @@ void HeadClient::move_to(const AxisAngles_deg& target) {
     }
   }
   const uint32_t rejected = session_->fault_tally(FaultCode::target_rejected).count;
+  const uint32_t geometry_refused = session_->fault_tally(FaultCode::geometry_mismatch).count;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     rejected_seen_ = rejected;
+    geometry_refused_seen_ = geometry_refused;  // a pixel target's refusal is not this move's
   }
   AxisTargets t;
   for (int a = 0; a < kHeadAxes; ++a) t.angle[a] = steps_of_deg(target[a]);
@@ -287,6 +289,15 @@ MoveResult HeadClient::wait_settled(double tolerance_deg, std::chrono::milliseco
     throw_if_geometry_refused();
     const TelemetrySample& s = latest_;
     if (s.received_host_us < target_sent_host_us_) continue;  // sent before the target left
+    if (s.telemetry.faults & fault_bit(FaultCode::geometry_mismatch)) {
+      // The refusal's own report may be lost; the flag rides on the next frame. Never
+      // resend such a target as angles: they were computed by a geometry the head has not.
+      geometry_.checked = false;
+      geometry_refused_seen_ = session_->fault_tally(FaultCode::geometry_mismatch).count;
+      throw GeometryMismatch(
+          "the head refused the pixel target: its geometry is not the one this host checked "
+          "(it changed since; check_geometry compares again)");
+    }
     bool inside = true, holding = true, moving = false;
     for (int a = 0; a < kHeadAxes; ++a) {
       const auto state = static_cast<AxisState>(s.telemetry.state[a]);

@@ -70,15 +70,15 @@ AxisAngles_deg HeadClient::look(Eye eye, double x_px, double y_px) {
   if (!std::isfinite(x_px) || !std::isfinite(y_px) || std::fabs(x_px) > 30000 || std::fabs(y_px) > 30000) {
     throw InvalidArgument("pixel (" + std::to_string(x_px) + ", " + std::to_string(y_px) + ") is not a pixel");
   }
-  GeometryAgreement agreement = geometry_agreement();
-  if (!agreement.checked) {
-    HeadConfig host;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      host = host_geometry_;
-    }
-    agreement = check_geometry(host);
+  GeometryAgreement agreement;
+  HeadConfig host;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    throw_if_geometry_refused();  // an earlier pixel target the head refused: say so now
+    agreement = geometry_;
+    host = host_geometry_;
   }
+  if (!agreement.checked) agreement = check_geometry(host);
   if (!agreement.agrees(eye)) {
     throw GeometryMismatch("the head's geometry differs from the host's: " + agreement.describe() +
                            ". look is refused until they agree (`headkit config push-geometry`, "
@@ -87,11 +87,7 @@ AxisAngles_deg HeadClient::look(Eye eye, double x_px, double y_px) {
   const HeadStatus now = status();
   const int az_axis = eye == Eye::left ? 1 : 2;
   require_homed(now, static_cast<uint8_t>(1u | (1u << az_axis)));
-  fx::Camera camera;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    camera = to_fixed(host_geometry_.camera(eye).intrinsics);  // the head's: they agree
-  }
+  const fx::Camera camera = to_fixed(host.camera(eye).intrinsics);  // the head's: they agree
   fx::Angle alt, az;
   const fx::Pixel pixel{fx::Pixels::from_double(x_px), fx::Pixels::from_double(y_px)};
   fx::centre_pixel(camera, fx::Angle::from_degrees(now.axes[0].position_deg),

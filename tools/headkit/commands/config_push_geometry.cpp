@@ -3,6 +3,7 @@
 // the report's) set on the head, so that its pixel fixation (look) agrees with the host.
 #include "commands/config_commands.hpp"
 #include "head_link.hpp"
+#include "headkit/error.hpp"
 #include "host_geometry.hpp"
 
 namespace headkit::cli {
@@ -43,10 +44,20 @@ void add_config_push_geometry_command(CLI::App& config, Context& ctx) {
   auto* cmd = config.add_subcommand("push-geometry",
                                     "set the head's geometry and camera keys to the host's (--geometry FILE, or the "
                                     "report's values), so that `look` agrees with the host");
-  cmd->add_flag("--save", *save, "then write the configuration to the head's flash (every axis disabled first)");
+  cmd->add_flag("--save", *save,
+                "then write the configuration to the head's flash (every axis must be disabled: `headkit disable`)");
   cmd->callback([&ctx, save] {
     const HeadConfig host = host_geometry(ctx);
-    auto head = connect_head(ctx, kConfigTelemetry_hz);
+    auto head = connect_head(ctx, kConfigTelemetry_hz, GeometryCheck::skip);  // about to make them agree
+    if (*save) {
+      for (const auto& a : head->status().axes) {
+        if (a.state != protocol::AxisState::disabled) {
+          throw InvalidArgument("--save needs every axis disabled (" + a.name + " is " +
+                                protocol::axis_state_name(static_cast<uint8_t>(a.state)) +
+                                "): `headkit disable` first; nothing was pushed");
+        }
+      }
+    }
     PushResult r;
     r.source = ctx.geometry_file.empty() ? "the report's values" : ctx.geometry_file;
     r.agreement = head->push_geometry(host);

@@ -4,6 +4,7 @@
 #include "commands/commands.hpp"
 #include "head_link.hpp"
 #include "head_report.hpp"
+#include "host_geometry.hpp"
 #include "options.hpp"
 
 namespace headkit::cli {
@@ -20,7 +21,9 @@ struct LookResult {
 };
 
 LookResult run(const Context& ctx, const LookOptions& o) {
-  auto head = connect_head(ctx, 1000);
+  const HeadConfig host = host_geometry(ctx);  // a file it cannot take: said before connecting
+  auto head = connect_head(ctx, 1000, GeometryCheck::skip);
+  head->check_geometry(host);  // what look() goes by: GeometryMismatch names what differs
   enable_if_disabled(*head);
   const device::AxisAngles_deg target = head->look(eye_named(o.eye), o.x_px, o.y_px);
   return {target, head->wait_settled(0.05)};
