@@ -55,7 +55,7 @@ TEST(CliGeometry, ConnectWarnsNamingTheKeysLookIsRefusedUntilPushGeometryAndASav
     const CliRun status = sim(with + "--json status");
     ASSERT_EQ(status.exit_code, 0) << status.err;
     EXPECT_TRUE(warns(status)) << status.err;
-    for (const char* key : {"geometry.left_offset_mm: head -12.7", "geometry.max_az_rad",
+    for (const char* key : {"geometry.left_offset_mm: head -12.69", "geometry.max_az_deg: head 90, host 80",
                             "camera.centre_x_px (left eye)", "camera.centre_x_px (right eye)"}) {
       EXPECT_NE(status.err.find(key), std::string::npos) << key << " in " << status.err;
     }

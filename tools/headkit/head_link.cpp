@@ -3,12 +3,31 @@
 
 #include <iostream>
 
+#include "config_view.hpp"
 #include "device_process.hpp"
+#include "headkit/device/config_keys.hpp"
 #include "headkit/error.hpp"
 #include "host_geometry.hpp"
 
 namespace headkit::cli {
 namespace {
+
+// The differences under the names and units a geometry file uses (degrees for angles).
+std::string shown_differences(const device::GeometryAgreement& a) {
+  std::string text;
+  auto one = [&text](const device::GeometryDifference& d, const char* eye) {
+    const protocol::ConfigKeyInfo& info = device::config_key_named(d.key);
+    for (const ShownKey& k : shown_keys()) {
+      if (k.info != &info) continue;
+      text += (text.empty() ? "" : "; ") + k.name + eye + ": head " + shown_text(k, d.head_value * k.scale) +
+              ", host " + shown_text(k, d.host_value * k.scale);
+    }
+  };
+  for (const auto& d : a.geometry) one(d, "");
+  for (const auto& d : a.camera[0]) one(d, " (left eye)");
+  for (const auto& d : a.camera[1]) one(d, " (right eye)");
+  return text;
+}
 
 std::unique_ptr<DeviceProcess>& started_device() {
   static std::unique_ptr<DeviceProcess> device;
@@ -54,7 +73,7 @@ void warn_unless_geometry_agrees(const Context& ctx, device::HeadClient& head) {
   if (a.agrees(Eye::left) && a.agrees(Eye::right)) return;
   std::cerr << "headkit: warning: the head's geometry differs from the host's" +
                    std::string(ctx.geometry_file.empty() ? " (the report's)" : " (" + ctx.geometry_file + ")") + ": " +
-                   a.describe() +
+                   shown_differences(a) +
                    ". `look` is refused until they agree: `headkit config push-geometry` "
                    "sends the host's\n";
 }
