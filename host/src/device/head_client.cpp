@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 #include "headkit/protocol/units.hpp"
 #include "headkit/shared/head_fixed.hpp"
@@ -180,7 +181,20 @@ HeadStatus HeadClient::home(uint8_t axis_mask, std::chrono::milliseconds timeout
       disabled |= static_cast<uint8_t>(1u << a);
   }
   if (disabled) enable(disabled);
-  const std::vector<HomeReport> reports = session_->home(axis_mask, timeout);
+  // The head starts homing only from rest (not_holding otherwise), and an axis just
+  // enabled can still be settling its first milliseconds of holding: ask again, for up to
+  // half a second (the CI once saw the first ask refused right after an enable).
+  std::vector<HomeReport> reports;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+  for (;;) {
+    try {
+      reports = session_->home(axis_mask, timeout);
+      break;
+    } catch (const CommandRefused& e) {
+      if (e.reason() != NakReason::not_holding || std::chrono::steady_clock::now() > give_up) throw;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
   std::string failed;
   for (const HomeReport& r : reports) {
     if (r.homed()) continue;
