@@ -15,17 +15,14 @@ namespace {
 // The differences under the names and units a geometry file uses (degrees for angles).
 std::string shown_differences(const device::GeometryAgreement& a) {
   std::string text;
-  auto one = [&text](const device::GeometryDifference& d, const char* eye) {
+  a.for_each_difference([&text](const device::GeometryDifference& d, const char* eye) {
     const protocol::ConfigKeyInfo& info = device::config_key_named(d.key);
     for (const ShownKey& k : shown_keys()) {
       if (k.info != &info) continue;
       text += (text.empty() ? "" : "; ") + k.name + eye + ": head " + shown_text(k, d.head_value * k.scale) +
               ", host " + shown_text(k, d.host_value * k.scale);
     }
-  };
-  for (const auto& d : a.geometry) one(d, "");
-  for (const auto& d : a.camera[0]) one(d, " (left eye)");
-  for (const auto& d : a.camera[1]) one(d, " (right eye)");
+  });
   return text;
 }
 

@@ -110,13 +110,10 @@ std::string GeometryAgreement::describe() const {
   std::ostringstream m;
   m.precision(6);  // beyond the head's own rounding (a float of Q16), not into it
   const char* sep = "";
-  auto one = [&](const GeometryDifference& d, const char* eye) {
+  for_each_difference([&](const GeometryDifference& d, const char* eye) {
     m << sep << d.key << eye << ": head " << d.head_value << ", host " << d.host_value;
     sep = "; ";
-  };
-  for (const auto& d : geometry) one(d, "");
-  for (const auto& d : camera[0]) one(d, " (left eye)");
-  for (const auto& d : camera[1]) one(d, " (right eye)");
+  });
   return m.str();
 }
 

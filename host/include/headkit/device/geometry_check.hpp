@@ -47,6 +47,14 @@ struct GeometryAgreement {
   std::vector<GeometryDifference> geometry;               // the geometry keys
   std::array<std::vector<GeometryDifference>, 2> camera;  // the camera keys against each eye's
   bool agrees(Eye eye) const { return checked && geometry.empty() && camera[eye == Eye::left ? 0 : 1].empty(); }
+  // Calls f(difference, eye) for each difference, geometry keys first: eye "" for those,
+  // " (left eye)" or " (right eye)" for a camera key.
+  template <class F>
+  void for_each_difference(F&& f) const {
+    for (const auto& d : geometry) f(d, "");
+    for (const auto& d : camera[0]) f(d, " (left eye)");
+    for (const auto& d : camera[1]) f(d, " (right eye)");
+  }
   // "" when both eyes agree; else every difference: "geometry.left_offset_mm: head -12.7,
   // host 7.3; camera.centre_x_px (left eye): head 256, host 300".
   std::string describe() const;
