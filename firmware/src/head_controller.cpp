@@ -57,7 +57,7 @@ HeadController::HeadController(Board& board, const HeadConfig& config)
   load_saved_configuration(staged);
   refresh_geometry_hash();
   dt_s_ = 1.0f / static_cast<float>(config_.loop_rate_hz);
-  supervisor_.configure(config_, board.now_us());
+  supervisor_.configure(config_, watchdog_now_us());
   for (int i = 0; i < kAxisCount; ++i) {
     EncoderObserver& observer = observers_[i];
     observer.configure(config_.axes[i].observer_bandwidth_rad_s, dt_s_);

@@ -35,7 +35,7 @@ TEST(Orbit, ThePlanFacesThePointAtTheRadiusAndPutsToolOnItAtBothEndsOverRandomOr
   for (int i = 0; i < 2000; ++i) {
     const Point<Lab> point(test::uniform(rng, -1500, 1500), test::uniform(rng, -1500, 1500),
                            test::uniform(rng, 0, 1500));
-    const double radius = test::uniform(rng, 50, 1500), turn = deg_to_rad(test::uniform(rng, -180, 180));
+    const double radius = test::uniform(rng, 50, 1500), turn = deg_to_rad(test::uniform(rng, -179.9, 179.9));
     const Pose<Lab, Flange> now(RigidTransform(
         Eigen::Matrix3d::Identity(), Eigen::Vector3d(test::uniform(rng, -2000, 2000), test::uniform(rng, -2000, 2000),
                                                      test::uniform(rng, -500, 2000))));
@@ -109,6 +109,8 @@ TEST(Orbit, BadArgumentsAreRefusedNamingWhat) {
   refused(-5, 20, flange_at_init(), "radius");
   refused(std::nan(""), 20, flange_at_init(), "radius");
   refused(1000, 181, flange_at_init(), "turn");
+  refused(1000, 180, flange_at_init(), "turn");  // half a turn: either way round
+  refused(1000, -180, flange_at_init(), "turn");
   refused(1000, std::nan(""), flange_at_init(), "turn");
   refused(1000, 20, Pose<Lab, Flange>(RigidTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(650, 1190, 2000))),
           "above or below");

@@ -213,18 +213,24 @@ TEST(ClockSync, AnEmulatedClockThatLaggedAndCaughtUpIsFollowedByItsFrames) {
   EXPECT_NEAR(std::remainder(sync.mcu_at(3'000'000) - 3'000'000, 16777216.0), 0.0, 5000.0);  // the 24-bit circle
 }
 
-TEST(ClockSync, FramesFromBeforeARestartedClockDoNotHoldTheMappingUp) {
-  // The MCU restarts with its clock 3 s back: the frames stamped before it must not keep
-  // the mapping at the old clock; the exchanges step it onto the new one.
-  ClockSync sync;
-  auto exchange = [&](double host, double mcu_ahead) {
-    const auto stamp = static_cast<uint32_t>(static_cast<int64_t>(host + 100 + mcu_ahead)) & 0xFFFFFFu;
-    sync.arrived(stamp, static_cast<int64_t>(host + 200));
-    sync.add(static_cast<int64_t>(host), stamp, static_cast<int64_t>(host + 200));
-  };
-  for (int k = 0; k < 100; ++k) exchange(k * 10'000.0, 4'000'000);
-  for (int k = 100; k < 400; ++k) exchange(k * 10'000.0, 1'000'000);
-  EXPECT_NEAR(sync.mcu_at(4'000'000.0) - 4'000'000.0, 1'000'000.0, 100.0);
+TEST(ClockSync, FramesAndExchangesFromBeforeARestartedClockDoNotHoldTheMappingUp) {
+  // The MCU restarts with its clock 3 s back, or 1.5 s on: from the first exchange after
+  // it, the mapping is the new clock's (the old exchanges and frames are of another epoch),
+  // not a mix held up by them until the window turns over.
+  for (const double shift_us : {-3'000'000.0, 1'500'000.0}) {
+    ClockSync sync;
+    auto exchange = [&](double host, double mcu_ahead) {
+      const auto stamp = static_cast<uint32_t>(static_cast<int64_t>(host + 100 + mcu_ahead)) & 0xFFFFFFu;
+      sync.arrived(stamp, static_cast<int64_t>(host + 200));
+      sync.add(static_cast<int64_t>(host), stamp, static_cast<int64_t>(host + 200));
+    };
+    for (int k = 0; k < 100; ++k) exchange(k * 10'000.0, 4'000'000);
+    exchange(100 * 10'000.0, 4'000'000 + shift_us);
+    EXPECT_NEAR(sync.mcu_at(1'000'100.0) - 1'000'100.0, 4'000'000 + shift_us, 100.0) << shift_us;
+    EXPECT_EQ(sync.samples(), 1u) << shift_us;
+    for (int k = 101; k < 140; ++k) exchange(k * 10'000.0, 4'000'000 + shift_us);
+    EXPECT_NEAR(sync.mcu_at(1'400'000.0) - 1'400'000.0, 4'000'000 + shift_us, 100.0) << shift_us;
+  }
 }
 
 TEST(ClockSync, QuickFramesOnAnHonestLinkChangeNothing) {

@@ -106,6 +106,9 @@ OrbitReport orbit_with_remote_tool(device::HeadClient& head, arm::ValArm& val, c
     throw;
   }
   const auto samples = head.stop_recording();
+  // The arm's orbit judged to its end: a controller slower than the simulated limits the
+  // hold's length came from is still moving.
+  val.wait_until_at_rest();
   report.where_hz = feed->polls_per_s();
   report.where_round_trip_ms = val.best_round_trip_s() * 1e3;
   feed->stop();
@@ -121,7 +124,6 @@ OrbitReport orbit_with_remote_tool(device::HeadClient& head, arm::ValArm& val, c
   report.rms_right_px = right.rms_right_px();
   report.frames = static_cast<int>(left.left_px.size());
   report.late_refused = run.late_refused;
-  val.wait_until_at_rest();
   judge_orbit(feed->track().samples(), began_s, plan, report);
   return report;
 }

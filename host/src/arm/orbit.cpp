@@ -26,9 +26,10 @@ OrbitPlan plan_orbit(const Point<Lab>& point, double radius_mm, double turn_rad,
   if (!(std::isfinite(radius_mm) && radius_mm > 0)) {
     throw InvalidArgument("orbit: the radius must be positive, got " + std::to_string(radius_mm) + " mm");
   }
-  if (!(std::isfinite(turn_rad) && std::abs(turn_rad) <= kPi)) {
-    throw InvalidArgument("orbit: the turn must be within +-180 deg, got " + std::to_string(rad_to_deg(turn_rad)) +
-                          " deg");
+  // Exactly half a turn names no way round: MOVES's one rotation axis would be either.
+  if (!(std::isfinite(turn_rad) && std::abs(turn_rad) < kPi)) {
+    throw InvalidArgument("orbit: the turn must be under 180 deg either way, got " +
+                          std::to_string(rad_to_deg(turn_rad)) + " deg");
   }
   Eigen::Vector3d side = flange_now.translation() - point.vector();
   side.z() = 0;

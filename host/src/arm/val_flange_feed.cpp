@@ -47,8 +47,8 @@ void ValFlangeFeed::poll() {
       const TimedWhere w = val_.where_timed();
       // A WHERE whose round trip was long (this host descheduled, the controller busy) has
       // a stamp as uncertain as half of it: ms of error, px of gaze at the arm's speed.
-      // Only those near the link's best are kept, as the head's clock sync keeps only its
-      // quickest exchanges.
+      // Only those near the feed's quick ones are kept, as the head's clock sync keeps only
+      // its quickest exchanges.
       own_round_trips_s.push_back(w.round_trip_s);
       if (own_round_trips_s.size() > kRoundTripsJudged) own_round_trips_s.pop_front();
       if (w.round_trip_s <= kRoundTripKept * lower_quartile(own_round_trips_s) + kRoundTripSlack_s) {

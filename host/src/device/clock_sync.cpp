@@ -28,7 +28,14 @@ void ClockSync::add(int64_t host_sent_us, uint32_t mcu_stamp_24, int64_t host_re
   const int64_t mcu = unwrap(mcu_stamp_24);
   const double rtt = static_cast<double>(host_received_us - host_sent_us);
   if (rtt < 0) return;
-  samples_.push_back({0.5 * static_cast<double>(host_sent_us + host_received_us), static_cast<double>(mcu), rtt});
+  const double host_mid = 0.5 * static_cast<double>(host_sent_us + host_received_us);
+  // An exchange further from the mapping than kNewEpochBeyond_us, beyond its own round
+  // trip, is of another epoch of the MCU's clock (it restarted): nothing before it holds.
+  if (fitted_ && std::abs(static_cast<double>(mcu) - mcu_at(host_mid)) > kNewEpochBeyond_us + rtt) {
+    samples_.clear();
+    arrivals_.clear();
+  }
+  samples_.push_back({host_mid, static_cast<double>(mcu), rtt});
   while (samples_.size() > window_) samples_.pop_front();
   const double now = static_cast<double>(host_received_us);
   const bool was_fitted = fitted_;
@@ -55,7 +62,7 @@ void ClockSync::arrived(uint32_t mcu_stamp_24, int64_t host_received_us) {
   }
   if (!fitted_) return;
   const double behind_us = mcu - mcu_at(host);
-  if (behind_us <= 0 || behind_us > kArrivalRaiseAtMost_us) return;
+  if (behind_us <= 0 || behind_us > kNewEpochBeyond_us) return;
   // The fit rises to pass through this arrival if it too is behind; the mapping passes
   // through it from now on, and slews onto the fit from there if that is still above.
   const double fit_behind_us = mcu - fitted_mcu_at(host);
@@ -67,13 +74,13 @@ void ClockSync::arrived(uint32_t mcu_stamp_24, int64_t host_received_us) {
 }
 
 void ClockSync::keep_above_arrivals() {
-  // Buckets older than the exchanges fitted say nothing about the current rate's line.
+  // Buckets older than the window's exchanges say nothing about the current rate's line.
   const double oldest_us = samples_.front().host_mid_us - kArrivalBucket_us;
   while (!arrivals_.empty() && arrivals_.front().host_us < oldest_us) arrivals_.pop_front();
   double raise_us = 0;
   for (auto it = arrivals_.begin(); it != arrivals_.end();) {
     const double behind_us = it->mcu_us - fitted_mcu_at(it->host_us);
-    if (behind_us > kArrivalRaiseAtMost_us) {  // stamped in another epoch of the MCU's clock (a restart)
+    if (behind_us > kNewEpochBeyond_us) {  // stamped in another epoch of the MCU's clock (a restart)
       it = arrivals_.erase(it);
       continue;
     }

@@ -93,6 +93,9 @@ void Session::start(std::unique_ptr<Transport> transport) {
     pending_.clear();
     decoder_ = FrameDecoder();
     identified_ = schema_reported_ = false;
+    // A new session may be a restarted head's: nothing of the old clock's mapping (its
+    // exchanges, its frames' bound) holds for the new one.
+    clock_ = ClockSync();
     set_error("");
     telemetry_loss_ = LossCounter();
     to_deliver_.clear();

@@ -29,7 +29,7 @@ struct OrbitPlan {
 };
 
 // InvalidArgument naming the value for a radius that is not positive and finite, a turn
-// that is not finite or beyond +-180 deg, a point not finite, or FLANGE now directly above
+// that is not finite or not under 180 deg either way, a point not finite, or FLANGE now directly above
 // or below the point (no side to start from).
 OrbitPlan plan_orbit(const Point<Lab>& point, double radius_mm, double turn_rad, const Pose<Lab, Flange>& flange_now);
 

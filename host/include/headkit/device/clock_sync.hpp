@@ -22,8 +22,9 @@
 // Such a raise is the size of that hold-up, never more. The QEMU head's clock, starved of
 // host CPU, lags real time by up to its 80 ms catch-up and then jumps back onto it; a fit
 // made while it lagged keeps its quick exchanges for the whole window, so only the frames
-// show the jump. A raise beyond a second is taken as another epoch of the MCU's clock and
-// left to the exchanges (a restarted MCU also ends the session).
+// show the jump. A stamp more than a second off is of another epoch of the MCU's clock: a
+// raise is not taken, and an exchange that far off starts the window afresh (a restarted
+// MCU also ends the session, and a new session starts a new ClockSync).
 //
 // Not thread-safe: the session calls it under its lock, from its reader thread.
 #pragma once
@@ -61,7 +62,9 @@ class ClockSync {
   static constexpr double kStepBeyond_us = 20000;
   static constexpr double kLockAfter_us = 500000;
   static constexpr double kArrivalBucket_us = 100000;
-  static constexpr double kArrivalRaiseAtMost_us = 1e6;
+  // Beyond this (and a frame's or exchange's own round trip) a stamp is of another epoch
+  // of the MCU's clock: a raise is not taken, and an exchange starts the window afresh.
+  static constexpr double kNewEpochBeyond_us = 1e6;
   double min_rtt_us() const { return min_rtt_us_; }
   std::size_t samples() const { return samples_.size(); }
   // How many times an arrival raised the mapping, and by how much in all (us).
