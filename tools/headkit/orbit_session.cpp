@@ -2,16 +2,15 @@
 #include "orbit_session.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
-#include <thread>
 
 #include "headkit/angles.hpp"
 #include "headkit/arm/arm_motion.hpp"
 #include "headkit/arm/val_flange_feed.hpp"
 #include "headkit/error.hpp"
 #include "headkit/puma_ik.hpp"
+#include "vision_session.hpp"
 
 namespace headkit::cli {
 namespace {
@@ -71,24 +70,13 @@ OrbitReport orbit_with_remote_tool(device::HeadClient& head, arm::ValArm& val, c
                           .duration_s();
   report.seconds = report.expected_s + kTail_s;
 
-  head.enable();
-  if (!head.homed()) {
-    const auto began = std::chrono::steady_clock::now();
-    head.home();
-    report.homed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count();
-  }
+  report.homed_ms = enable_and_home(head);
   val.speed(options.speed_percent);
   val.move_joints(start.joints);
   val.set_tool(relative_location_of(plan.remote_tool));
 
   auto feed = std::make_unique<arm::ValFlangeFeed>(val, puma);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (feed->track().size() < kPosesFirst) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      throw device::DeviceTimeout("the arm on " + val.port_name() + " gave no poses for 5 s");
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  feed->wait_for_poses(kPosesFirst);
   device::GazeHoldOptions hold;
   hold.stream_hz = options.stream_hz;
   hold.feed_forward = true;

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <limits>
 
-#include <thread>
-
 #include "headkit/aiming.hpp"
 #include "headkit/angles.hpp"
 #include "headkit/arm/val_flange_feed.hpp"
@@ -88,7 +86,6 @@ ArmHold hold_on_arm(device::HeadClient& head, const HeadGeometry& geometry, cons
                     const VisionSessionOptions& options, const device::GazeHoldOptions& hold,
                     const JointAngles& start_joints) {
   constexpr int kPosesFirst = 8;  // the velocity fit has poses to work with before the hold
-  constexpr auto kPoseWait = std::chrono::milliseconds(5);
   arm::ValArm& val = *options.arm;
   // Back to the start by its joints: the path may have ended in another configuration
   // (through the wrist's singularity, FLIP), from which a MOVE to the start's location,
@@ -97,13 +94,7 @@ ArmHold hold_on_arm(device::HeadClient& head, const HeadGeometry& geometry, cons
   val.move_joints(start_joints);
   ArmHold out;
   auto feed = std::make_unique<arm::ValFlangeFeed>(val, PumaParameters::puma760());
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (feed->track().size() < kPosesFirst) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      throw device::DeviceTimeout("the arm on " + val.port_name() + " gave no poses for 5 s");
-    }
-    std::this_thread::sleep_for(kPoseWait);
-  }
+  feed->wait_for_poses(kPosesFirst);
   head.start_recording();
   out.run = device::hold_gaze_following(head, geometry, held, feed->extrapolated_on(head), options.arm_hold_seconds,
                                         hold,
@@ -136,18 +127,21 @@ device::SwayMotion VisionSessionOptions::default_sway() {
   return m;
 }
 
+double enable_and_home(device::HeadClient& head) {
+  head.enable();
+  if (head.homed()) return 0;
+  const auto start = std::chrono::steady_clock::now();
+  head.home();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSessionOptions& options) {
   const RobotConfig robot;  // the simulated PUMA at INIT
   const HeadGeometry& geometry = robot.head().geometry();
   VisionSessionReport report{};
   report.location = robot.location();
-  head.enable();
   // A head that powered up somewhere: homed first (a session is the first thing a user runs).
-  if (!head.homed()) {
-    const auto start = std::chrono::steady_clock::now();
-    head.home();
-    report.homed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
+  report.homed_ms = enable_and_home(head);
 
   // With an arm, the fixations are made from where it stands at the start of its path.
   Pose<Lab, Flange> flange = robot.flange_in_lab();

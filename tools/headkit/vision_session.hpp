@@ -94,6 +94,10 @@ struct VisionSessionReport {
   FixationFigure after_hold;                            // the held point triangulated at the end of the sway
 };
 
+// Enables the head and, when it has not been homed (it powered up somewhere), homes it:
+// the ms homing took, 0 when it was homed already.
+double enable_and_home(device::HeadClient& head);
+
 VisionSessionReport run_vision_session(device::HeadClient& head, const VisionSessionOptions& options = {});
 
 }  // namespace headkit::cli

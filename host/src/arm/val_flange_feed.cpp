@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#include <string>
 #include <vector>
 
+#include "headkit/device/errors.hpp"
 #include "headkit/val_location.hpp"
 
 namespace headkit::arm {
@@ -67,6 +69,17 @@ void ValFlangeFeed::stop() {
   stopping_ = true;
   if (thread_.joinable()) thread_.join();
   if (failure_) std::rethrow_exception(failure_);
+}
+
+void ValFlangeFeed::wait_for_poses(std::size_t count, double timeout_s) {
+  const double deadline_s = ValArm::now_s() + timeout_s;
+  while (track_->size() < count) {
+    if (ValArm::now_s() > deadline_s) {
+      throw device::DeviceTimeout("the arm on " + val_.port_name() + " gave no poses for " +
+                                  std::to_string(static_cast<int>(timeout_s)) + " s");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 double ValFlangeFeed::polls_per_s() const {

@@ -34,6 +34,9 @@ class ValFlangeFeed {
 
   const FlangeTrack& track() const { return *track_; }
   double polls_per_s() const;  // WHEREs kept a second so far
+  // Blocks (polling every 5 ms) until the track holds `count` poses: DeviceTimeout naming
+  // the port after timeout_s without them.
+  void wait_for_poses(std::size_t count, double timeout_s = 5);
   // WHEREs left out of the track: their round trip was over 1.5 times the feed's quick one
   // (the lower quartile of its last 32) plus 0.5 ms, so their instant was too uncertain.
   std::size_t dropped() const { return dropped_; }
