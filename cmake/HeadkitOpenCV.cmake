@@ -20,3 +20,21 @@ if(HEADKIT_OPENCV_INCLUDE_DIR AND HEADKIT_OPENCV_CORE AND HEADKIT_OPENCV_CALIB3D
 else()
   set(OpenCV_FOUND OFF)
 endif()
+
+# The vision library's part of OpenCV (host/vision: blob detection, VideoCapture, image
+# files): imgproc, videoio and imgcodecs, from libopencv-{imgproc,videoio,imgcodecs}-dev.
+# Defines headkit_opencv_vision and HEADKIT_OPENCV_VISION_FOUND.
+find_library(HEADKIT_OPENCV_IMGPROC opencv_imgproc)
+find_library(HEADKIT_OPENCV_VIDEOIO opencv_videoio)
+find_library(HEADKIT_OPENCV_IMGCODECS opencv_imgcodecs)
+find_path(HEADKIT_OPENCV_VIDEOIO_INCLUDE_DIR opencv2/videoio.hpp PATH_SUFFIXES opencv4)
+if(HEADKIT_OPENCV_VIDEOIO_INCLUDE_DIR AND HEADKIT_OPENCV_CORE AND HEADKIT_OPENCV_IMGPROC AND HEADKIT_OPENCV_VIDEOIO
+   AND HEADKIT_OPENCV_IMGCODECS)
+  set(HEADKIT_OPENCV_VISION_FOUND ON)
+  add_library(headkit_opencv_vision INTERFACE)
+  target_include_directories(headkit_opencv_vision SYSTEM INTERFACE ${HEADKIT_OPENCV_VIDEOIO_INCLUDE_DIR})
+  target_link_libraries(headkit_opencv_vision INTERFACE ${HEADKIT_OPENCV_VIDEOIO} ${HEADKIT_OPENCV_IMGCODECS}
+                        ${HEADKIT_OPENCV_IMGPROC} ${HEADKIT_OPENCV_CORE})
+else()
+  set(HEADKIT_OPENCV_VISION_FOUND OFF)
+endif()

@@ -24,6 +24,7 @@ add_library(headkit_host
   src/device/gaze_hold.cpp
   src/device/head_client.cpp
   src/device/head_client_geometry.cpp
+  src/device/head_track.cpp
   src/device/bring_up.cpp
   src/device/boot_client.cpp
   src/device/firmware_image.cpp
@@ -65,3 +66,25 @@ install(DIRECTORY include/ DESTINATION include)
 # The stereo kernels vectorize across points through `omp simd` (no OpenMP runtime);
 # sqrt without errno lets the Lindstrom correction vectorize too.
 set_source_files_properties(src/stereo_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
+
+# host/vision: the cameras (simulated and real) and seeing, on OpenCV. A library of its
+# own, headkit::vision, so that programs that only point the head need no OpenCV.
+include(HeadkitOpenCV)
+if(HEADKIT_OPENCV_VISION_FOUND)
+  add_library(headkit_vision
+    src/vision/blob_detector.cpp
+    src/vision/host_clock.cpp
+    src/vision/scene.cpp
+    src/vision/simulated_cameras.cpp
+    src/vision/video_cameras.cpp
+    src/vision/view_renderer.cpp)
+  add_library(headkit::vision ALIAS headkit_vision)
+  set_target_properties(headkit_vision PROPERTIES EXPORT_NAME vision OUTPUT_NAME headkit_vision
+                        POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(headkit_vision PUBLIC headkit_host headkit_opencv_vision)
+  headkit_strict(headkit_vision)
+  # The per-pixel loops of the renderer vectorize with float math free of errno.
+  set_source_files_properties(src/vision/view_renderer.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+else()
+  message(WARNING "headkit: OpenCV's imgproc/videoio/imgcodecs missing: no headkit::vision (tools/install-deps.sh)")
+endif()

@@ -20,6 +20,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python bindings and their tests
   stm32flash                              # the ROM-bootloader recovery path (tools/recover-stm32.sh) and its test
   libopencv-calib3d-dev                   # the yardstick the camera model is tested against (projectPoints, FileStorage)
+  libopencv-imgproc-dev libopencv-videoio-dev libopencv-imgcodecs-dev  # headkit::vision: blob detection, VideoCapture for real cameras and video files, image files
   liburdfdom-dev liburdfdom-tools liborocos-kdl-dev  # the URDF's yardsticks: urdfdom's parser and check_urdf, Orocos KDL's chains
 )
 

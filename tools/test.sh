@@ -55,6 +55,8 @@ test -x build/release/tests/stm32/headkit_stm32_emulator_tests ||
   { echo "the STM32F405 emulator tests were not built: Unicorn (libunicorn-dev) missing?"; exit 1; }
 test -x build/release/tests/unit/headkit_opencv_tests ||
   { echo "the OpenCV yardstick tests were not built: libopencv-calib3d-dev missing?"; exit 1; }
+test -x build/release/tests/vision/headkit_vision_tests ||
+  { echo "the vision tests were not built: libopencv-imgproc-dev, -videoio-dev or -imgcodecs-dev missing?"; exit 1; }
 test -x build/release/tests/unit/headkit_urdf_tests ||
   { echo "the URDF tests were not built: liburdfdom-dev or liborocos-kdl-dev missing?"; exit 1; }
 command -v check_urdf >/dev/null || { echo "check_urdf missing: liburdfdom-tools?"; exit 1; }

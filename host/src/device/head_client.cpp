@@ -44,6 +44,7 @@ HeadClient::HeadClient(std::unique_ptr<Session> session, uint16_t telemetry_hz)
   Session* const raw_session = session_.get();
   session_->subscribe_telemetry(telemetry_hz, [this, raw_session](const Telemetry& t, double host_time_us) {
     const double received = static_cast<double>(raw_session->host_time_us());
+    track_.add(host_time_us, radians_of(positions_of(t)));
     std::lock_guard<std::mutex> lock(mutex_);
     latest_ = {host_time_us, received, t};
     ++received_;

@@ -17,6 +17,7 @@
 
 #include "headkit/device/errors.hpp"
 #include "headkit/device/geometry_check.hpp"
+#include "headkit/device/head_track.hpp"
 #include "headkit/device/late_target_watch.hpp"
 #include "headkit/device/session.hpp"
 #include "headkit/head_geometry.hpp"
@@ -197,6 +198,10 @@ class HeadClient {
   // (GovernedStream).
   double take_telemetry_lateness_ms();
 
+  // The head's angles over the last ~2 s of telemetry, on the host clock: where the head
+  // was at a camera frame's exposure (vision/camera_source.hpp). Fed by the I/O thread.
+  const HeadTrack& track() const { return track_; }
+
   // Records every telemetry frame until stop_recording().
   void start_recording();
   std::vector<TelemetrySample> stop_recording();
@@ -222,6 +227,7 @@ class HeadClient {
   mutable std::mutex mutex_;
   std::condition_variable fresh_;
   TelemetrySample latest_{};
+  HeadTrack track_;
   uint64_t received_ = 0;
   double telemetry_period_us_ = 1000;
   bool recording_ = false;

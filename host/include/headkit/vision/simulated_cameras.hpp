@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+// The head's two cameras, simulated: each frame rendered (view_renderer.hpp) from where
+// the head really was at the frame's exposure (its telemetry: device::HeadTrack, or any
+// function of time), on the arm's FLANGE at that instant, and delivered after the
+// camera's delays, as a real camera and frame grabber would.
+//
+// Timing, frame k: the exposure starts at start + k / frame_hz and lasts exposure_s; the
+// frame is stamped at the middle of it and rendered as the scene and head were then (no
+// motion blur); it is delivered transport_delay_s after the exposure ends (readout,
+// transfer, the grabber). The visual delay, delivery less the stamp, is therefore
+// exposure_s / 2 + transport_delay_s. Frames queue up to two deep while the program is
+// busy; older ones are dropped and counted, as a grabber with two buffers would.
+//
+// next() renders on the calling thread (about 12 ms a pair) and sleeps on the clock.
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "headkit/head_geometry.hpp"
+#include "headkit/vision/camera_source.hpp"
+#include "headkit/vision/host_clock.hpp"
+#include "headkit/vision/scene.hpp"
+#include "headkit/vision/view_renderer.hpp"
+
+namespace headkit::device {
+class HeadTrack;
+}
+
+namespace headkit::vision {
+
+struct SimulatedCameraOptions {
+  int width_px = 512, height_px = 512;
+  double frame_hz = 30;
+  double exposure_s = 0.004;
+  double transport_delay_s = 0.030;
+  double noise_sigma = 2.0;  // grey levels
+  uint32_t seed = 1;
+  // How long a frame waits for the head's state at its exposure to arrive (telemetry
+  // reaches the host a few ms after its instant) before next() gives up.
+  double head_state_wait_s = 0.25;
+
+  // InvalidArgument naming the first value out of range.
+  void validate() const;
+  double visual_delay_s() const { return exposure_s / 2 + transport_delay_s; }
+};
+
+// The head's angles at a host instant; nullopt while that instant's state is not known yet.
+using HeadAnglesAt = std::function<std::optional<HeadAngles>(double host_us)>;
+// FLANGE in LAB at a host instant (an arm's track, or a fixed pose).
+using FlangeAt = std::function<Pose<Lab, Flange>(double host_us)>;
+
+HeadAnglesAt head_angles_from(const device::HeadTrack& track);  // the track must outlive it
+FlangeAt fixed_flange(const Pose<Lab, Flange>& flange);
+
+class SimulatedCameras : public CameraSource {
+ public:
+  // The scene's time 0 and frame 0's exposure start are the clock's instant at
+  // construction. InvalidArgument from the options or a camera model.
+  SimulatedCameras(Scene scene, const HeadGeometry& geometry, const Intrinsics& left, const Intrinsics& right,
+                   HeadAnglesAt head_at, FlangeAt flange_at, const SimulatedCameraOptions& options, HostClock clock);
+
+  // Throws DeviceTimeout if the head's state at an exposure does not arrive within
+  // options.head_state_wait_s, or (timeout_s) when the next frame is further off than that.
+  std::optional<StereoFrame> next(double timeout_s = 1.0) override;
+  const Intrinsics& intrinsics(Eye eye) const override;
+  double frame_hz() const override { return options_.frame_hz; }
+  uint64_t dropped() const override { return dropped_; }
+
+  const SimulatedCameraOptions& options() const { return options_; }
+  const Scene& scene() const { return scene_; }
+  Scene& scene() { return scene_; }  // between frames: add or move balls
+  double start_host_us() const { return start_us_; }
+  // Where frame k's exposure is centred, on the host clock.
+  double exposure_host_us(uint64_t k) const;
+  // A ball's centre (LAB) at a host instant: the ground truth a test compares with.
+  Point<Lab> ball_at(std::size_t ball, double host_us) const;
+
+ private:
+  CameraFrame render(Eye eye, uint64_t k, double exposure_us, const HeadAngles& head, const Pose<Lab, Flange>& flange,
+                     double delivered_us);
+
+  Scene scene_;
+  HeadGeometry geometry_;
+  ViewRenderer left_, right_;
+  HeadAnglesAt head_at_;
+  FlangeAt flange_at_;
+  SimulatedCameraOptions options_;
+  HostClock clock_;
+  double start_us_;
+  uint64_t next_k_ = 0;
+  uint64_t dropped_ = 0;
+  cv::RNG rng_;
+};
+
+}  // namespace headkit::vision
