@@ -4,9 +4,23 @@
 # headers and libraries but no OpenCVConfig.cmake (that comes with the much larger
 # libopencv-dev), so look for the pieces directly. Defines the INTERFACE target
 # headkit_opencv and OpenCV_FOUND; tools/install-deps.sh installs it.
-if(TARGET headkit_opencv)
+# Looked for once per configure; every later include (each CMakeLists.txt that needs it
+# includes it) sets the same two variables in its own directory's scope from the targets.
+get_property(headkit_opencv_looked GLOBAL PROPERTY HEADKIT_OPENCV_LOOKED)
+if(headkit_opencv_looked)
+  if(TARGET headkit_opencv)
+    set(OpenCV_FOUND ON)
+  else()
+    set(OpenCV_FOUND OFF)
+  endif()
+  if(TARGET headkit_opencv_vision)
+    set(HEADKIT_OPENCV_VISION_FOUND ON)
+  else()
+    set(HEADKIT_OPENCV_VISION_FOUND OFF)
+  endif()
   return()
 endif()
+set_property(GLOBAL PROPERTY HEADKIT_OPENCV_LOOKED TRUE)
 find_path(HEADKIT_OPENCV_INCLUDE_DIR opencv2/calib3d.hpp PATH_SUFFIXES opencv4)
 find_library(HEADKIT_OPENCV_CORE opencv_core)
 find_library(HEADKIT_OPENCV_CALIB3D opencv_calib3d)

@@ -73,6 +73,8 @@ include(HeadkitOpenCV)
 if(HEADKIT_OPENCV_VISION_FOUND)
   add_library(headkit_vision
     src/vision/blob_detector.cpp
+    src/vision/gaze_controller.cpp
+    src/vision/gaze_loop.cpp
     src/vision/host_clock.cpp
     src/vision/scene.cpp
     src/vision/simulated_cameras.cpp

@@ -16,6 +16,7 @@
 #include <random>
 #include <thread>
 
+#include "board_clock.hpp"
 #include "head_device_fixture.hpp"
 #include "headkit/device/gaze_hold.hpp"
 #include "headkit/device/head_client.hpp"
@@ -26,25 +27,6 @@ namespace headkit::device {
 namespace {
 
 using namespace std::chrono_literals;
-
-// The control time the board skipped between two readings (ms): its clock's advance less
-// the ticks it ran. The QEMU head skips what its emulator, starved of host CPU, could not
-// run (its plants paused meanwhile); then a time read off its stamps is not the head's
-// (a settle of 200 ms, once, beside three busy loops). 0 on a board that never pauses.
-struct BoardClockReading {
-  uint32_t ticks;
-  double mcu_us;
-};
-BoardClockReading read_board_clock(HeadClient& head) {
-  const protocol::Stats s = head.session().request_stats();
-  return {s.ticks, head.session().mcu_time_at(static_cast<double>(head.session().host_time_us()))};
-}
-double skipped_ms(HeadClient& head, const BoardClockReading& from) {
-  const BoardClockReading to = read_board_clock(head);
-  const double ran_us = static_cast<double>(to.ticks - from.ticks) * 1e6 / head.status().loop_rate_hz;
-  return (to.mcu_us - from.mcu_us - ran_us) / 1e3;
-}
-constexpr double kSkippedTolerance_ms = 5;  // the stats' round trip and the clock sync's error
 
 // Waits, polling, for `done` up to `within` (the head's time may run slower than the host's
 // on a starved emulator: no fixed sleep stands for it).

@@ -34,15 +34,20 @@ bool VideoCameras::open(cv::VideoCapture& capture, const std::string& source) {
   return !device && capture.get(cv::CAP_PROP_FRAME_COUNT) > 0;
 }
 
-VideoCameras::VideoCameras(const std::string& left_source, const std::string& right_source, const Intrinsics& left,
-                           const Intrinsics& right, VideoCameraOptions options, HostClock clock)
-    : side_by_side_(false),
+VideoCameras::VideoCameras(Layout layout, const Intrinsics& left, const Intrinsics& right, VideoCameraOptions options,
+                           HostClock clock)
+    : side_by_side_(layout == Layout::side_by_side),
       left_model_(left),
       right_model_(right),
       options_(std::move(options)),
       clock_(std::move(clock)) {
   left_model_.validate();
   right_model_.validate();
+}
+
+VideoCameras::VideoCameras(const std::string& left_source, const std::string& right_source, const Intrinsics& left,
+                           const Intrinsics& right, VideoCameraOptions options, HostClock clock)
+    : VideoCameras(Layout::two_sources, left, right, std::move(options), std::move(clock)) {
   const bool left_file = open(left_, left_source);
   const bool right_file = open(right_, right_source);
   if (left_file != right_file) throw InvalidArgument("video cameras: one source is a file and the other live");
@@ -51,13 +56,7 @@ VideoCameras::VideoCameras(const std::string& left_source, const std::string& ri
 
 VideoCameras::VideoCameras(const std::string& side_by_side_source, const Intrinsics& left, const Intrinsics& right,
                            VideoCameraOptions options, HostClock clock)
-    : side_by_side_(true),
-      left_model_(left),
-      right_model_(right),
-      options_(std::move(options)),
-      clock_(std::move(clock)) {
-  left_model_.validate();
-  right_model_.validate();
+    : VideoCameras(Layout::side_by_side, left, right, std::move(options), std::move(clock)) {
   opened(open(left_, side_by_side_source));
 }
 

@@ -200,7 +200,7 @@ class HeadClient {
 
   // The head's angles over the last ~2 s of telemetry, on the host clock: where the head
   // was at a camera frame's exposure (vision/camera_source.hpp). Fed by the I/O thread.
-  const HeadTrack& track() const { return track_; }
+  const HeadTrack& head_track() const { return track_; }
 
   // Records every telemetry frame until stop_recording().
   void start_recording();

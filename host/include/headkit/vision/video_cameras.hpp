@@ -48,6 +48,11 @@ class VideoCameras : public CameraSource {
   bool is_file() const { return is_file_; }
 
  private:
+  // The camera models checked; the sources not yet open. (An enum, not a bool: a string
+  // literal would convert to bool before it converted to std::string.)
+  enum class Layout { two_sources, side_by_side };
+  VideoCameras(Layout layout, const Intrinsics& left, const Intrinsics& right, VideoCameraOptions options,
+               HostClock clock);
   // Opens one source; true if it is a file. DeviceError naming it if it cannot be opened.
   static bool open(cv::VideoCapture& capture, const std::string& source);
   // The rest of construction, once the sources are open: the frame rate, the epoch.

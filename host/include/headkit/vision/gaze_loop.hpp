@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// The visual loop: each frame pair from a camera source, the target found in each eye,
+// the gaze controller's command sent to the head, and the retinal error recorded. One
+// loop for the simulated head in a test's own time, for headkit-sim and the QEMU head,
+// and for a real head with real cameras: only the HeadCommander differs.
+//
+// run_gaze_loop blocks for the run's duration, on the calling thread (the camera source's
+// next() paces it).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "headkit/vision/blob_detector.hpp"
+#include "headkit/vision/camera_source.hpp"
+#include "headkit/vision/gaze_controller.hpp"
+#include "headkit/vision/simulated_cameras.hpp"  // FlangeAt
+
+namespace headkit::device {
+class HeadClient;
+}
+
+namespace headkit::vision {
+
+// What the loop needs of a head.
+class HeadCommander {
+ public:
+  virtual ~HeadCommander() = default;
+  virtual double now_us() = 0;                       // the host clock the frames are stamped on
+  virtual std::optional<HeadAngles> head_now() = 0;  // the latest known angles
+  virtual Pose<Lab, Flange> flange_now() = 0;
+  virtual void saccade(const HeadAngles& angles) = 0;
+  virtual void pursue(const HeadAngles& angles, const HeadRates& rates, double at_host_us) = 0;
+};
+
+// A head through its client: saccades by move_to, pursuit by track(), the angles from its
+// telemetry track; FLANGE from `flange`. The client must outlive it. Targets beyond a soft
+// limit are clamped to 0.5 deg inside it (the firmware would refuse them whole). A thread
+// of its own sends the last pursuit target again every 20 ms along its rates, for up to
+// 0.3 s, so that a frame late by a few frame times does not have the firmware's pursuit
+// timeout (100 ms) stop the head; a program stalled longer than that is stopped by it.
+std::unique_ptr<HeadCommander> commander_for(device::HeadClient& head, FlangeAt flange);
+
+struct GazeLoopOptions {
+  double duration_s = 3.0;
+  double settle_s = 0.6;  // left out of the figures: the first saccade and its settling
+  BlobDetectorOptions detector;
+};
+
+struct RetinalSample {
+  double exposure_host_us = 0;
+  std::optional<Pixel> left_px, right_px;  // the target's image, where detected
+  bool commanded = false;                  // a command followed this pair
+  GazeCommand::Kind kind = GazeCommand::Kind::pursuit;
+  double depth_mm = 0;  // the command's vergence depth
+};
+
+struct GazeLoopFigures {
+  int frames = 0;       // after settle_s
+  int lost_frames = 0;  // of those, an eye did not see the target
+  int saccades = 0;     // over the whole run
+  double rms_px = 0;    // retinal error, both eyes, after settle_s; a lost eye counts 256 px
+  double worst_px = 0;
+  double first_half_rms_px = 0, second_half_rms_px = 0;  // growth: instability shows as the second >> the first
+  double median_depth_mm = 0;                            // vergence's depth, after settle_s
+};
+
+struct GazeLoopRun {
+  std::vector<RetinalSample> samples;
+  GazeLoopFigures figures;
+};
+
+// Runs the loop. The retinal error is the target's detected image from each camera's
+// principal point. DeviceTimeout from the camera source or the head passes through.
+GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeController& controller,
+                          const GazeLoopOptions& options = {});
+
+// The figures of a recorded run (what run_gaze_loop returns), for `settle_s`.
+GazeLoopFigures figures_of(const std::vector<RetinalSample>& samples, const Intrinsics& left, const Intrinsics& right,
+                           double settle_s);
+
+}  // namespace headkit::vision

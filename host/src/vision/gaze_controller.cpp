@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+#include "headkit/vision/gaze_controller.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "headkit/aiming.hpp"
+#include "headkit/angles.hpp"
+#include "headkit/error.hpp"
+#include "headkit/stereo.hpp"
+
+namespace headkit::vision {
+
+const char* delay_handling_name(DelayHandling d) { return d == DelayHandling::none ? "delay-free" : "predictor"; }
+
+void GazeControllerOptions::validate() const {
+  std::ostringstream why;
+  if (!(lead_s >= 0 && lead_s <= 1)) why << "lead_s " << lead_s << " is not in [0, 1]";
+  else if (!(saccade_threshold_deg > 0 && saccade_threshold_deg <= 90))
+    why << "saccade_threshold_deg " << saccade_threshold_deg << " is not in (0, 90]";
+  else if (!(alpha > 0 && alpha <= 1)) why << "alpha " << alpha << " is not in (0, 1]";
+  else if (!(beta >= 0 && beta < 2)) why << "beta " << beta << " is not in [0, 2)";
+  else if (!(initial_depth_mm > 0 && std::isfinite(initial_depth_mm)))
+    why << "initial_depth_mm " << initial_depth_mm << " is not positive";
+  if (!why.str().empty()) throw InvalidArgument("gaze controller: " + why.str());
+}
+
+GazeController::GazeController(const HeadGeometry& geometry, const Intrinsics& left, const Intrinsics& right,
+                               const GazeControllerOptions& options)
+    : geometry_(geometry), left_(left), right_(right), options_(options), depth_mm_(options.initial_depth_mm) {
+  options_.validate();
+  left_.validate();
+  right_.validate();
+}
+
+std::optional<Point<Lab>> GazeController::locate(const TargetSighting& s, const HeadAngles& head,
+                                                 const Pose<Lab, Flange>& flange, bool& stereo) {
+  stereo = false;
+  const auto left_eye = flange * cam_pos<Eye::left>(geometry_, head);
+  const auto right_eye = flange * cam_pos<Eye::right>(geometry_, head);
+  if (s.left_px && s.right_px) {
+    const StereoRig rig(geometry_, head, left_, right_);
+    StereoOptions o;
+    o.covariance = false;
+    const StereoPoint p = rig.triangulate(StereoMethod::midpoint, *s.left_px, *s.right_px, o);
+    const Point<Lab> lab = flange * p.point;
+    const double range_mm = (lab - left_eye.origin()).norm();
+    // In front of both eyes and not absurdly far (nearly parallel rays): a stereo point.
+    if (p.ok() && (left_eye.inverse() * lab).z() > 0 && (right_eye.inverse() * lab).z() > 0 && range_mm < 50000) {
+      stereo = true;
+      depth_mm_ = range_mm;
+      return lab;
+    }
+  }
+  Pixel ideal;
+  if (s.left_px && left_.try_undistort(*s.left_px, ideal)) {
+    return left_eye.origin() +
+           (left_eye * Direction<frame::CamPos<Eye::left>>(left_.unit_ray_through(*s.left_px))).vector() * depth_mm_;
+  }
+  if (s.right_px && right_.try_undistort(*s.right_px, ideal)) {
+    return right_eye.origin() +
+           (right_eye * Direction<frame::CamPos<Eye::right>>(right_.unit_ray_through(*s.right_px))).vector() *
+               depth_mm_;
+  }
+  return std::nullopt;
+}
+
+std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sighting, double now_host_us,
+                                                       const HeadAngles& head_now,
+                                                       const Pose<Lab, Flange>& flange_now) {
+  // The predictor places the sighting with the head as it was at the exposure, at the
+  // exposure's instant; the delay-free controller takes the image for now.
+  const bool predict = options_.delay == DelayHandling::predictor;
+  const HeadAngles& head = predict ? sighting.head_at_exposure : head_now;
+  const Pose<Lab, Flange>& flange = predict ? sighting.flange_at_exposure : flange_now;
+  const double measured_us = predict ? sighting.exposure_host_us : now_host_us;
+  bool stereo = false;
+  std::optional<Point<Lab>> seen;
+  try {
+    seen = locate(sighting, head, flange, stereo);
+  } catch (const Error&) {
+    seen.reset();  // a ray the lens model cannot give: as unseen
+  }
+  if (!seen) return std::nullopt;
+
+  // The alpha-beta tracker, at the sighting's instant.
+  const double dt_s = (measured_us - estimate_us_) / 1e6;
+  if (!tracking_ || !(dt_s > 1e-4) || dt_s > 1.0) {
+    if (!tracking_ || dt_s > 1.0) velocity_mm_s_.setZero();  // first sight, or lost for long: start again
+    position_mm_ = seen->vector();
+  } else {
+    const Eigen::Vector3d predicted = position_mm_ + velocity_mm_s_ * dt_s;
+    const Eigen::Vector3d residual = seen->vector() - predicted;
+    position_mm_ = predicted + options_.alpha * residual;
+    velocity_mm_s_ += options_.beta * residual / dt_s;
+  }
+  estimate_us_ = measured_us;
+  tracking_ = true;
+
+  GazeCommand command;
+  command.at_host_us = now_host_us + 1e6 * options_.lead_s;
+  command.target_lab = Point<Lab>(position_mm_ + velocity_mm_s_ * (command.at_host_us - estimate_us_) / 1e6);
+  command.target_velocity_mm_s = velocity_mm_s_;
+  command.stereo = stereo;
+  try {
+    const Point<Flange> in_flange = flange_now.inverse() * command.target_lab;
+    command.angles = fixate(geometry_, in_flange);
+    const Eigen::Vector3d rates = fixation_jacobian(geometry_, in_flange) *
+                                  (flange_now.rotation().transpose() * velocity_mm_s_);
+    command.rates = {rates.x(), rates.y(), rates.z()};
+  } catch (const Error&) {
+    return std::nullopt;  // a point the head cannot fixate
+  }
+  const Eigen::Vector3d mid = (flange_now * cam_pos<Eye::left>(geometry_, head_now)).origin().vector() * 0.5 +
+                              (flange_now * cam_pos<Eye::right>(geometry_, head_now)).origin().vector() * 0.5;
+  command.depth_mm = (command.target_lab.vector() - mid).norm();
+  // A saccade when the target is far out on a retina (by the image itself, not by the
+  // head's latest angles, which a stalled link can leave behind), or off one retina.
+  const double threshold = deg_to_rad(options_.saccade_threshold_deg);
+  const auto off_axis_rad = [](const Intrinsics& camera, const std::optional<Pixel>& px) {
+    Pixel ideal;
+    if (!px || !camera.try_undistort(*px, ideal)) return kPi;
+    const Eigen::Vector2d c = camera.centred(ideal);
+    return std::hypot(camera.angle_of_x_offset(c.x()), camera.angle_of_y_offset(c.y()));
+  };
+  const bool far = off_axis_rad(left_, sighting.left_px) > threshold ||
+                   off_axis_rad(right_, sighting.right_px) > threshold;
+  command.kind = far ? GazeCommand::Kind::saccade : GazeCommand::Kind::pursuit;
+  return command;
+}
+
+}  // namespace headkit::vision

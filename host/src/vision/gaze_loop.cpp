@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: MIT
+#include "headkit/vision/gaze_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "headkit/angles.hpp"
+#include "headkit/device/head_client.hpp"
+#include "headkit/error.hpp"
+
+namespace headkit::vision {
+namespace {
+
+constexpr double kLostPenalty_px = 256;  // an eye that lost the target: off its retina
+
+// Pursuit targets between frames: the firmware stops an axis that gets no pursuit target
+// for 100 ms (kPursuitTimeout_ms), and a program at 30 Hz that is late by two frames, or
+// drops one, would have it stop and start. So the last pursuit command is sent again every
+// 20 ms, carried along its rates, from a thread of the commander's, for up to 0.3 s after
+// it was given: a program that stalls longer than that lets the firmware's timeout stop
+// the head, as it should. Every send holds mutex_, so the loop's and the thread's do not
+// interleave.
+class ClientCommander : public HeadCommander {
+ public:
+  static constexpr double kResendEvery_s = 0.020;
+  static constexpr double kResendFor_s = 0.300;
+  static constexpr double kLead_s = 0.010;
+
+  ClientCommander(device::HeadClient& head, FlangeAt flange)
+      : head_(head), flange_(std::move(flange)), resender_([this] { resend_until_stopped(); }) {}
+  ~ClientCommander() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    resender_.join();
+  }
+  ClientCommander(const ClientCommander&) = delete;
+  ClientCommander& operator=(const ClientCommander&) = delete;
+
+  double now_us() override { return static_cast<double>(head_.session().host_time_us()); }
+  std::optional<HeadAngles> head_now() override {
+    const auto newest = head_.head_track().newest_us();
+    return newest ? head_.head_track().at(*newest) : std::nullopt;
+  }
+  Pose<Lab, Flange> flange_now() override { return flange_(now_us()); }
+  void saccade(const HeadAngles& angles) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pursuing_ = false;
+    head_.move_to(clamped(device::degrees_of(angles)));
+  }
+  void pursue(const HeadAngles& angles, const HeadRates& rates, double at_host_us) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pursuing_ = true;
+    angles_ = angles;
+    rates_ = rates;
+    at_us_ = at_host_us;
+    given_us_ = now_us();
+    send(angles, rates, at_host_us);
+  }
+
+ private:
+  void resend_until_stopped() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stopping_) {
+      wake_.wait_for(lock, std::chrono::duration<double>(kResendEvery_s));
+      if (stopping_ || !pursuing_) continue;
+      const double now = now_us();
+      if (now - given_us_ > 1e6 * kResendFor_s) continue;
+      const double at = now + 1e6 * kLead_s;
+      const double dt_s = (at - at_us_) / 1e6;
+      const HeadAngles carried{angles_.alt_rad + rates_.alt_rad_s * dt_s,
+                               angles_.az_left_rad + rates_.az_left_rad_s * dt_s,
+                               angles_.az_right_rad + rates_.az_right_rad_s * dt_s};
+      try {
+        send(carried, rates_, at);
+      } catch (const Error&) {
+        pursuing_ = false;  // the head refused or went away: the loop's next call says why
+      }
+    }
+  }
+  // Call with mutex_ held.
+  void send(const HeadAngles& angles, const HeadRates& rates, double at_host_us) {
+    const device::AxisAngles_deg wanted = device::degrees_of(angles);
+    const device::AxisAngles_deg position = clamped(wanted);
+    device::AxisAngles_deg velocity{rad_to_deg(rates.alt_rad_s), rad_to_deg(rates.az_left_rad_s),
+                                    rad_to_deg(rates.az_right_rad_s)};
+    for (int a = 0; a < 3; ++a) {
+      if (position[a] != wanted[a]) velocity[a] = 0;  // held at the clamp
+    }
+    head_.track(position, velocity, at_host_us);
+  }
+  device::AxisAngles_deg clamped(device::AxisAngles_deg deg) const {
+    for (int a = 0; a < 3; ++a) deg[a] = std::clamp(deg[a], head_.min_deg(a) + 0.5, head_.max_deg(a) - 0.5);
+    return deg;
+  }
+
+  device::HeadClient& head_;
+  FlangeAt flange_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false, pursuing_ = false;
+  HeadAngles angles_;
+  HeadRates rates_;
+  double at_us_ = 0, given_us_ = 0;
+  std::thread resender_;  // last: starts once the rest is built
+};
+
+double rms(const std::vector<double>& v) {
+  if (v.empty()) return 0;
+  double sum = 0;
+  for (double x : v) sum += x * x;
+  return std::sqrt(sum / static_cast<double>(v.size()));
+}
+
+}  // namespace
+
+std::unique_ptr<HeadCommander> commander_for(device::HeadClient& head, FlangeAt flange) {
+  return std::make_unique<ClientCommander>(head, std::move(flange));
+}
+
+GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeController& controller,
+                          const GazeLoopOptions& options) {
+  GazeLoopRun run;
+  const double start_us = head.now_us();
+  std::optional<Pixel> last_left, last_right;
+  while (head.now_us() - start_us < 1e6 * options.duration_s) {
+    const auto pair = cameras.next(2.0);
+    if (!pair) break;  // a file ended
+    RetinalSample sample;
+    sample.exposure_host_us = pair->left.exposure_host_us;
+    const auto left = detect_bright_blob(pair->left.image, options.detector, last_left);
+    const auto right = detect_bright_blob(pair->right.image, options.detector, last_right);
+    if (left) sample.left_px = last_left = left->centre_px;
+    if (right) sample.right_px = last_right = right->centre_px;
+    const auto head_now = head.head_now();
+    if (head_now && pair->left.head) {
+      TargetSighting sighting;
+      sighting.exposure_host_us = pair->left.exposure_host_us;
+      sighting.head_at_exposure = *pair->left.head;
+      sighting.flange_at_exposure = pair->left.flange.value_or(head.flange_now());
+      sighting.left_px = sample.left_px;
+      sighting.right_px = sample.right_px;
+      const double now = head.now_us();
+      if (const auto command = controller.on_sighting(sighting, now, *head_now, head.flange_now())) {
+        sample.commanded = true;
+        sample.kind = command->kind;
+        sample.depth_mm = command->depth_mm;
+        if (command->kind == GazeCommand::Kind::saccade) head.saccade(command->angles);
+        else head.pursue(command->angles, command->rates, command->at_host_us);
+      }
+    }
+    run.samples.push_back(sample);
+  }
+  // Stamps relative to the run's start, for figures_of's settle time.
+  for (RetinalSample& s : run.samples) s.exposure_host_us -= start_us;
+  run.figures = figures_of(run.samples, cameras.intrinsics(Eye::left), cameras.intrinsics(Eye::right),
+                           options.settle_s);
+  return run;
+}
+
+GazeLoopFigures figures_of(const std::vector<RetinalSample>& samples, const Intrinsics& left, const Intrinsics& right,
+                           double settle_s) {
+  GazeLoopFigures f;
+  std::vector<double> errors, depths;
+  for (const RetinalSample& s : samples) {
+    if (s.commanded && s.kind == GazeCommand::Kind::saccade) ++f.saccades;
+    if (s.exposure_host_us < 1e6 * settle_s) continue;
+    ++f.frames;
+    if (!s.left_px || !s.right_px) ++f.lost_frames;
+    errors.push_back(s.left_px ? (*s.left_px - Pixel(left.centre_x_px, left.centre_y_px)).norm() : kLostPenalty_px);
+    errors.push_back(s.right_px ? (*s.right_px - Pixel(right.centre_x_px, right.centre_y_px)).norm() : kLostPenalty_px);
+    if (s.commanded) depths.push_back(s.depth_mm);
+  }
+  f.rms_px = rms(errors);
+  f.worst_px = errors.empty() ? 0 : *std::max_element(errors.begin(), errors.end());
+  const auto half = static_cast<std::ptrdiff_t>(errors.size() / 2);
+  f.first_half_rms_px = rms(std::vector<double>(errors.begin(), errors.begin() + half));
+  f.second_half_rms_px = rms(std::vector<double>(errors.begin() + half, errors.end()));
+  if (!depths.empty()) {
+    std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+    f.median_depth_mm = depths[depths.size() / 2];
+  }
+  return f;
+}
+
+}  // namespace headkit::vision
