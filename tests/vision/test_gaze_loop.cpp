@@ -29,6 +29,7 @@ struct Scenario {
 
 struct Outcome {
   GazeLoopFigures figures;
+  double early_rms_px = 0;      // the first 0.3 s, before the figures' window: where it started
   double vergence_rms_deg = 0;  // the eyes' vergence against the ball's, after settling
   double depth_from_vergence_mm = 0;
 };
@@ -81,6 +82,11 @@ Outcome run(const Scenario& sc) {
   const GazeLoopRun result = run_gaze_loop(cameras, head, controller, loop);
   Outcome out;
   out.figures = result.figures;
+  std::vector<RetinalSample> early;
+  for (const RetinalSample& s : result.samples) {
+    if (s.exposure_host_us < 0.3e6) early.push_back(s);
+  }
+  out.early_rms_px = figures_of(early, stage.camera, stage.camera, 0).rms_px;
   double sum2 = 0;
   int n = 0;
   for (const RetinalSample& s : result.samples) {
@@ -135,11 +141,13 @@ TEST(GazeLoop, WithoutThePredictorTheLoopSteadyWithNoDelayRingsAt50msAndDiverges
   EXPECT_GT(ringing.figures.rms_px, 4 * predicted50.figures.rms_px);
   EXPECT_GT(ringing.figures.worst_px, 8 * predicted50.figures.worst_px);
   // 100 ms (3 frames): each correction is applied again for three frames; the swings grow
-  // until the ball leaves the retina and every saccade after overshoots it.
+  // until the ball leaves the retina. It started on the ball.
   const Outcome diverging = run({20, 100, DelayHandling::none});
   print({20, 100, DelayHandling::none}, diverging);
+  std::printf("  its first 0.3 s: retinal RMS %.2f px\n", diverging.early_rms_px);
+  EXPECT_LT(diverging.early_rms_px, 60.0) << "it starts on the ball";
   EXPECT_GT(diverging.figures.lost_frames, diverging.figures.frames / 4);
-  EXPECT_GT(diverging.figures.second_half_rms_px, diverging.figures.first_half_rms_px);
+  EXPECT_GT(diverging.figures.rms_px, 4 * diverging.early_rms_px);
   EXPECT_GT(diverging.figures.rms_px, 50.0);
 }
 

@@ -40,16 +40,31 @@ TEST(HeadTrack, InterpolatesLinearMotionExactlyAndKnowsNothingOutsideItsFrames) 
   }
 }
 
-TEST(HeadTrack, AStepBackOfTheClockStartsTheTrackAfresh) {
+TEST(HeadTrack, AStepBackOfTheClockDropsOnlyWhatItOverlapsAndRepeatsAreIgnored) {
   HeadTrack track;
   EXPECT_FALSE(track.at(0));
   for (int i = 0; i < 10; ++i) track.add(1000.0 * i, angles_of(1000.0 * i));
-  track.add(500, angles_of(500));  // a restarted head's clock
-  EXPECT_FALSE(track.at(4000)) << "angles from before the step are gone";
-  ASSERT_TRUE(track.at(500));
-  EXPECT_EQ(*track.newest_us(), 500);
+  track.add(9000, HeadAngles{9, 9, 9});  // a repeat of the newest
+  EXPECT_NEAR(track.at(9000)->alt_rad, angles_of(9000).alt_rad, 1e-12);
+  track.add(6500, angles_of(6500));  // the mapping stepped back 2.5 ms
+  EXPECT_EQ(*track.newest_us(), 6500);
+  EXPECT_FALSE(track.at(8000)) << "angles from after the step are gone";
+  ASSERT_TRUE(track.at(3000)) << "angles from before it stay";
+  EXPECT_NEAR(track.at(6200)->az_left_rad, angles_of(6200).az_left_rad, 1e-12);
+  EXPECT_EQ(*track.oldest_us(), 0);
   track.clear();
   EXPECT_FALSE(track.newest_us());
+  EXPECT_FALSE(track.oldest_us());
+}
+
+TEST(HeadTrack, AGapInTheTelemetryIsNotInterpolatedAcross) {
+  HeadTrack track(64, 50000);
+  track.add(0, angles_of(0));
+  track.add(40000, angles_of(40000));
+  track.add(140000, angles_of(140000));  // 100 ms without telemetry
+  EXPECT_TRUE(track.at(20000));
+  EXPECT_FALSE(track.at(90000));
+  EXPECT_TRUE(track.at(140000));
 }
 
 }  // namespace

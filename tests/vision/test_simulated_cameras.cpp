@@ -69,18 +69,34 @@ TEST(SimulatedCameras, EachFrameShowsTheHeadAtItsExposureAndIsDeliveredAfterTheD
 
 TEST(SimulatedCameras, AProgramTooSlowForTheFrameRateGetsTheNewestTwoAndTheRestAreCounted) {
   ManualClock manual;
-  SimulatedCameraOptions options;
-  options.frame_hz = 30;
+  SimulatedCameraOptions options;  // 30 Hz, 4 ms exposure, 30 ms transport: frame k delivered at k/30 s + 34 ms
   SimulatedCameras cameras(Scene{}, HeadGeometry{}, Intrinsics{}, Intrinsics{}, moving_head,
                            fixed_flange(Pose<Lab, Flange>()), options, manual.clock());
   ASSERT_EQ(cameras.next()->left.sequence, 0U);
-  manual.now += 1e6 * 10 / 30.0;  // ten frame times spent on frame 0
+  EXPECT_NEAR(manual.now, 34000, 1e-6);
+  manual.now += 1e6 * 10 / 30.0 + 5000;  // ten frame times and 5 ms spent on frame 0: frame 10 delivered 5 ms ago
   const auto late = cameras.next();
-  const uint64_t newest = static_cast<uint64_t>(
-      std::floor(((manual.now - 1e6 * options.visual_delay_s()) / 1e6 - options.exposure_s / 2) * 30));
-  EXPECT_EQ(late->left.sequence, newest - 1) << "the older of the two frames the grabber kept";
-  EXPECT_EQ(cameras.dropped(), newest - 2);
-  EXPECT_EQ(cameras.next()->left.sequence, newest);
+  EXPECT_EQ(late->left.sequence, 9U) << "the older of the two frames the grabber kept";
+  EXPECT_EQ(cameras.dropped(), 8U) << "frames 1 to 8";
+  EXPECT_EQ(cameras.next()->left.sequence, 10U);
+  EXPECT_EQ(cameras.next()->left.sequence, 11U);
+  EXPECT_EQ(cameras.dropped(), 8U);
+}
+
+TEST(SimulatedCameras, AHeadStateThatCanNeverArriveFailsAtOnceNotAfterTheWait) {
+  ManualClock manual;
+  SimulatedCameraOptions options;
+  options.head_state_wait_s = 5;
+  SimulatedCameras cameras(
+      Scene{}, HeadGeometry{}, Intrinsics{}, Intrinsics{}, [](double) { return std::optional<HeadAngles>(); },
+      fixed_flange(Pose<Lab, Flange>()), options, manual.clock(), [](double) { return false; });
+  try {
+    cameras.next();
+    FAIL();
+  } catch (const device::DeviceTimeout& e) {
+    EXPECT_NE(std::string(e.what()).find("none can come"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(manual.now, 1e5) << "it did not wait the 5 s";
 }
 
 TEST(SimulatedCameras, NoHeadStateAtTheExposureIsATimeoutThatSaysSoNotAGuess) {

@@ -46,6 +46,14 @@ class VirtualHead : public HeadCommander {
     reference_at_us_ = at_host_us;
   }
 
+  void stop_pursuit() override {
+    reference_ = angle_;  // hold where it is
+    rate_ = {0, 0, 0};
+    reference_at_us_ = now_;
+    ++stops_;
+  }
+  int stops() const { return stops_; }
+
   void advance_to(double until_us) {
     while (now_ + kStep_us <= until_us) step();
     now_ = std::max(now_, until_us);
@@ -74,7 +82,7 @@ class VirtualHead : public HeadCommander {
   double now_ = 0;
   std::array<double, 3> angle_{}, velocity_{}, reference_{}, rate_{};
   double reference_at_us_ = 0;
-  int saccades_ = 0;
+  int saccades_ = 0, stops_ = 0;
   device::HeadTrack track_{4096};
 };
 

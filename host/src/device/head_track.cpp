@@ -6,12 +6,14 @@
 
 namespace headkit::device {
 
-HeadTrack::HeadTrack(std::size_t capacity) : ring_(std::max<std::size_t>(capacity, 2)) {}
+HeadTrack::HeadTrack(std::size_t capacity, double max_gap_us)
+    : max_gap_us_(max_gap_us), ring_(std::max<std::size_t>(capacity, 2)) {}
 
 void HeadTrack::add(double host_time_us, const HeadAngles& angles) {
   if (!std::isfinite(host_time_us)) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  if (count_ > 0 && !(host_time_us > nth_oldest(count_ - 1).host_us)) count_ = 0, head_ = 0;
+  if (count_ > 0 && host_time_us == nth_oldest(count_ - 1).host_us) return;       // a repeat
+  while (count_ > 0 && host_time_us <= nth_oldest(count_ - 1).host_us) --count_;  // a step back
   if (count_ < ring_.size()) {
     ring_[(head_ + count_) % ring_.size()] = {host_time_us, angles};
     ++count_;
@@ -35,6 +37,7 @@ std::optional<HeadAngles> HeadTrack::at(double host_us) const {
   const Entry& after = nth_oldest(lo);
   if (lo == 0 || after.host_us == host_us) return after.angles;
   const Entry& before = nth_oldest(lo - 1);
+  if (after.host_us - before.host_us > max_gap_us_) return std::nullopt;
   const double w = (host_us - before.host_us) / (after.host_us - before.host_us);
   const auto mix = [w](double a, double b) { return a + w * (b - a); };
   return HeadAngles{mix(before.angles.alt_rad, after.angles.alt_rad),
@@ -46,6 +49,12 @@ std::optional<double> HeadTrack::newest_us() const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (count_ == 0) return std::nullopt;
   return nth_oldest(count_ - 1).host_us;
+}
+
+std::optional<double> HeadTrack::oldest_us() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (count_ == 0) return std::nullopt;
+  return nth_oldest(0).host_us;
 }
 
 void HeadTrack::clear() {

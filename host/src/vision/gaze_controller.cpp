@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "headkit/vision/gaze_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -22,6 +23,12 @@ void GazeControllerOptions::validate() const {
   else if (!(beta >= 0 && beta < 2)) why << "beta " << beta << " is not in [0, 2)";
   else if (!(initial_depth_mm > 0 && std::isfinite(initial_depth_mm)))
     why << "initial_depth_mm " << initial_depth_mm << " is not positive";
+  else if (!(outlier_gate_mm > 0)) why << "outlier_gate_mm " << outlier_gate_mm << " is not positive";
+  else if (outliers_to_reacquire < 1) why << "outliers_to_reacquire " << outliers_to_reacquire << " is under 1";
+  else if (!(max_rate_deg_s > 0 && max_rate_deg_s <= 1000))
+    why << "max_rate_deg_s " << max_rate_deg_s << " is not in (0, 1000]";
+  else if (!(saccade_suppression_s >= 0 && saccade_suppression_s <= 2))
+    why << "saccade_suppression_s " << saccade_suppression_s << " is not in [0, 2]";
   if (!why.str().empty()) throw InvalidArgument("gaze controller: " + why.str());
 }
 
@@ -83,18 +90,33 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
   }
   if (!seen) return std::nullopt;
 
-  // The alpha-beta tracker, at the sighting's instant.
+  // The alpha-beta tracker, at the sighting's instant; an outlier is left out unless the
+  // target has plainly moved (several in a row).
   const double dt_s = (measured_us - estimate_us_) / 1e6;
-  if (!tracking_ || !(dt_s > 1e-4) || dt_s > 1.0) {
-    if (!tracking_ || dt_s > 1.0) velocity_mm_s_.setZero();  // first sight, or lost for long: start again
+  if (!tracking_ || dt_s > 1.0) {  // first sight, or lost for long: start again from it
     position_mm_ = seen->vector();
+    velocity_mm_s_.setZero();
+    estimate_us_ = measured_us;
+    outliers_in_a_row_ = 0;
+  } else if (!(dt_s > 1e-4)) {
+    // No later than the estimate (a frame repeated, or out of order): nothing new.
   } else {
     const Eigen::Vector3d predicted = position_mm_ + velocity_mm_s_ * dt_s;
     const Eigen::Vector3d residual = seen->vector() - predicted;
-    position_mm_ = predicted + options_.alpha * residual;
-    velocity_mm_s_ += options_.beta * residual / dt_s;
+    if (residual.norm() > options_.outlier_gate_mm && ++outliers_in_a_row_ < options_.outliers_to_reacquire) {
+      // Left out: the estimate stays where it was, and is carried forward below.
+    } else if (residual.norm() > options_.outlier_gate_mm) {
+      position_mm_ = seen->vector();  // somewhere new: start again from it
+      velocity_mm_s_.setZero();
+      estimate_us_ = measured_us;
+      outliers_in_a_row_ = 0;
+    } else {
+      position_mm_ = predicted + options_.alpha * residual;
+      velocity_mm_s_ += options_.beta * residual / dt_s;
+      estimate_us_ = measured_us;
+      outliers_in_a_row_ = 0;
+    }
   }
-  estimate_us_ = measured_us;
   tracking_ = true;
 
   GazeCommand command;
@@ -107,10 +129,17 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
     command.angles = fixate(geometry_, in_flange);
     const Eigen::Vector3d rates = fixation_jacobian(geometry_, in_flange) *
                                   (flange_now.rotation().transpose() * velocity_mm_s_);
-    command.rates = {rates.x(), rates.y(), rates.z()};
+    const double cap = deg_to_rad(options_.max_rate_deg_s);
+    command.rates = {std::clamp(rates.x(), -cap, cap), std::clamp(rates.y(), -cap, cap),
+                     std::clamp(rates.z(), -cap, cap)};
   } catch (const Error&) {
     return std::nullopt;  // a point the head cannot fixate
   }
+  const bool finite = std::isfinite(command.angles.alt_rad) && std::isfinite(command.angles.az_left_rad) &&
+                      std::isfinite(command.angles.az_right_rad) && std::isfinite(command.rates.alt_rad_s) &&
+                      std::isfinite(command.rates.az_left_rad_s) && std::isfinite(command.rates.az_right_rad_s) &&
+                      command.target_lab.vector().allFinite();
+  if (!finite) return std::nullopt;
   const Eigen::Vector3d mid = (flange_now * cam_pos<Eye::left>(geometry_, head_now)).origin().vector() * 0.5 +
                               (flange_now * cam_pos<Eye::right>(geometry_, head_now)).origin().vector() * 0.5;
   command.depth_mm = (command.target_lab.vector() - mid).norm();
@@ -125,7 +154,11 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
   };
   const bool far = off_axis_rad(left_, sighting.left_px) > threshold ||
                    off_axis_rad(right_, sighting.right_px) > threshold;
-  command.kind = far ? GazeCommand::Kind::saccade : GazeCommand::Kind::pursuit;
+  const bool suppressed = sighting.exposure_host_us < suppress_saccades_until_us_;
+  command.kind = far && !suppressed ? GazeCommand::Kind::saccade : GazeCommand::Kind::pursuit;
+  if (command.kind == GazeCommand::Kind::saccade) {
+    suppress_saccades_until_us_ = now_host_us + 1e6 * options_.saccade_suppression_s;
+  }
   return command;
 }
 

@@ -10,7 +10,6 @@
 
 #include "headkit/angles.hpp"
 #include "headkit/device/head_client.hpp"
-#include "headkit/error.hpp"
 
 namespace headkit::vision {
 namespace {
@@ -54,6 +53,10 @@ class ClientCommander : public HeadCommander {
     pursuing_ = false;
     head_.move_to(clamped(device::degrees_of(angles)));
   }
+  void stop_pursuit() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pursuing_ = false;
+  }
   void pursue(const HeadAngles& angles, const HeadRates& rates, double at_host_us) override {
     std::lock_guard<std::mutex> lock(mutex_);
     pursuing_ = true;
@@ -79,8 +82,8 @@ class ClientCommander : public HeadCommander {
                                angles_.az_right_rad + rates_.az_right_rad_s * dt_s};
       try {
         send(carried, rates_, at);
-      } catch (const Error&) {
-        pursuing_ = false;  // the head refused or went away: the loop's next call says why
+      } catch (...) {  // nothing may leave the thread: the loop's next call to the head says why
+        pursuing_ = false;
       }
     }
   }
@@ -126,6 +129,11 @@ std::unique_ptr<HeadCommander> commander_for(device::HeadClient& head, FlangeAt 
 
 GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeController& controller,
                           const GazeLoopOptions& options) {
+  // However the loop ends, the pursuit ends with it.
+  struct StopPursuitOnExit {
+    HeadCommander& head;
+    ~StopPursuitOnExit() { head.stop_pursuit(); }
+  } stop_on_exit{head};
   GazeLoopRun run;
   const double start_us = head.now_us();
   std::optional<Pixel> last_left, last_right;

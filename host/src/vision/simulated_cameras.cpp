@@ -30,19 +30,28 @@ HeadAnglesAt head_angles_from(const device::HeadTrack& track) {
   return [&track](double host_us) { return track.at(host_us); };
 }
 
+HeadStateCanArrive head_state_can_arrive(const device::HeadTrack& track) {
+  return [&track](double host_us) {
+    const auto oldest = track.oldest_us();
+    return !oldest || host_us >= *oldest;
+  };
+}
+
 FlangeAt fixed_flange(const Pose<Lab, Flange>& flange) {
   return [flange](double) { return flange; };
 }
 
 SimulatedCameras::SimulatedCameras(Scene scene, const HeadGeometry& geometry, const Intrinsics& left,
                                    const Intrinsics& right, HeadAnglesAt head_at, FlangeAt flange_at,
-                                   const SimulatedCameraOptions& options, HostClock clock)
+                                   const SimulatedCameraOptions& options, HostClock clock,
+                                   HeadStateCanArrive can_arrive)
     : scene_(std::move(scene)),
       geometry_(geometry),
       left_((options.validate(), left), options.width_px, options.height_px),
       right_(right, options.width_px, options.height_px),
       head_at_(std::move(head_at)),
       flange_at_(std::move(flange_at)),
+      can_arrive_(std::move(can_arrive)),
       options_(options),
       clock_(std::move(clock)),
       start_us_(clock_.now_us()),
@@ -90,10 +99,12 @@ std::optional<StereoFrame> SimulatedCameras::next(double timeout_s) {
   std::optional<HeadAngles> head = head_at_(exposure_us);
   const double give_up_us = clock_.now_us() + 1e6 * options_.head_state_wait_s;
   while (!head) {
-    if (clock_.now_us() >= give_up_us) {
+    const bool never = can_arrive_ && !can_arrive_(exposure_us);
+    if (never || clock_.now_us() >= give_up_us) {
       std::ostringstream why;
-      why << "simulated cameras: no head state at frame " << k << "'s exposure (host " << exposure_us / 1e3
-          << " ms) within " << options_.head_state_wait_s * 1e3 << " ms: is the head's telemetry running?";
+      why << "simulated cameras: no head state at frame " << k << "'s exposure (host " << exposure_us / 1e3 << " ms) ";
+      if (never) why << "and none can come: it is older than the head's telemetry track holds";
+      else why << "within " << options_.head_state_wait_s * 1e3 << " ms: is the head's telemetry running?";
       throw device::DeviceTimeout(why.str());
     }
     clock_.sleep_until_us(clock_.now_us() + 1000);

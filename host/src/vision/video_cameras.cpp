@@ -15,10 +15,14 @@ bool is_device_number(const std::string& source) {
   return !source.empty() && source.size() < 4 &&
          std::all_of(source.begin(), source.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
 }
+// 8-bit grey, whatever the camera gives: colour is converted, 16-bit depth scaled down.
 cv::Mat grey_of(const cv::Mat& image) {
-  if (image.channels() == 1) return image;
-  cv::Mat grey;
-  cv::cvtColor(image, grey, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  cv::Mat grey = image;
+  if (image.channels() != 1) {
+    cv::cvtColor(image, grey, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  }
+  if (grey.depth() == CV_16U) grey.convertTo(grey, CV_8U, 1.0 / 256);
+  else if (grey.depth() != CV_8U) grey.convertTo(grey, CV_8U);
   return grey;
 }
 }  // namespace
@@ -73,7 +77,14 @@ CameraFrame VideoCameras::frame_of(Eye eye, cv::Mat image, double exposure_us, d
   frame.sequence = sequence_;
   frame.exposure_host_us = exposure_us;
   frame.delivered_host_us = delivered_us;
-  if (options_.head_at) frame.head = options_.head_at(exposure_us);
+  if (options_.head_at) {
+    frame.head = options_.head_at(exposure_us);
+    const double give_up_us = clock_.now_us() + 1e6 * options_.head_state_wait_s;
+    while (!frame.head && clock_.now_us() < give_up_us) {
+      clock_.sleep_until_us(clock_.now_us() + 1000);
+      frame.head = options_.head_at(exposure_us);
+    }
+  }
   if (options_.flange_at) frame.flange = options_.flange_at(exposure_us);
   frame.image = grey_of(image);
   return frame;
@@ -82,7 +93,19 @@ CameraFrame VideoCameras::frame_of(Eye eye, cv::Mat image, double exposure_us, d
 std::optional<StereoFrame> VideoCameras::next(double /*timeout_s: VideoCapture::read has its own*/) {
   cv::Mat left_image, right_image;
   const double file_frame = left_.get(cv::CAP_PROP_POS_FRAMES);  // the index of the frame about to be read
-  if (!left_.read(left_image) || left_image.empty()) return std::nullopt;
+  // Both grabbed first, then decoded: two live cameras' frames as close in time as they
+  // can be taken, under the one stamp.
+  const bool left_grabbed = left_.grab();
+  const bool right_grabbed = side_by_side_ || right_.grab();
+  if (left_grabbed && right_grabbed) {
+    left_.retrieve(left_image);
+    if (!side_by_side_) right_.retrieve(right_image);
+  }
+  if (left_image.empty() || (!side_by_side_ && right_image.empty())) {
+    if (is_file_) return std::nullopt;
+    throw device::DeviceLost("video cameras: a live camera gave no frame (" +
+                             std::string(left_image.empty() ? "left" : "right") + ")");
+  }
   if (side_by_side_) {
     if (left_image.cols % 2 != 0) {
       throw device::DeviceError("video cameras: a side-by-side frame " + std::to_string(left_image.cols) +
@@ -91,8 +114,6 @@ std::optional<StereoFrame> VideoCameras::next(double /*timeout_s: VideoCapture::
     const int half = left_image.cols / 2;
     right_image = left_image(cv::Rect(half, 0, half, left_image.rows)).clone();
     left_image = left_image(cv::Rect(0, 0, half, left_image.rows)).clone();
-  } else if (!right_.read(right_image) || right_image.empty()) {
-    return std::nullopt;
   }
   double exposure_us = 0;
   if (is_file_) {

@@ -60,6 +60,7 @@ void ViewRenderer::render(const Scene& scene, const RigidTransform& camera_in_la
   float* const out = grey_.ptr<float>();
   const float empty = static_cast<float>(scene.empty_brightness);
   constexpr float kFar = std::numeric_limits<float>::max();
+  constexpr float kHorizon_mm = 1e7F;  // 10 km: a plane seen further off is left out
   std::fill(out, out + n, empty);
   std::fill(depth_mm_.begin(), depth_mm_.end(), kFar);
   const Eigen::Matrix3d lab_to_camera = camera_in_lab.rotation().transpose();
@@ -80,14 +81,16 @@ void ViewRenderer::render(const Scene& scene, const RigidTransform& camera_in_la
     for (std::size_t i = 0; i < n; ++i) {
       const float along = n_c.dot(ray_x_[i], ray_y_[i], ray_z_[i]);
       const float t = hf / along;
-      if (!(t > 0) || t >= depth_mm_[i] || !has_ray_[i]) continue;  // behind, farther, or no ray
+      // Behind, farther, beyond the horizon (a grazing ray: its texture coordinates would
+      // overflow), or no ray.
+      if (!(t > 0) || t >= depth_mm_[i] || t > kHorizon_mm || !has_ray_[i]) continue;
       depth_mm_[i] = t;
       out[i] = plane.texture_at(u0 + t * u_c.dot(ray_x_[i], ray_y_[i], ray_z_[i]),
                                 v0 + t * v_c.dot(ray_x_[i], ray_y_[i], ray_z_[i]));
     }
   }
 
-  // Balls, each over the pixels within its angular radius (+ two pixels of edge).
+  // Balls, each over the pixels within its angular radius (+ three pixels of edge).
   const float pixel_rad = static_cast<float>(1.0 / std::max(camera_.fx_px(), camera_.fy_px()));
   for (const Ball& ball : scene.balls) {
     const Eigen::Vector3d centre = lab_to_camera * (ball.centre_at(t_s).vector() - eye);

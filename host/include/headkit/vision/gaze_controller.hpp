@@ -52,6 +52,17 @@ struct GazeControllerOptions {
   double beta = 0.15;
   // The target's distance from the eyes when only one eye has seen it yet.
   double initial_depth_mm = 1500;
+  // A sighting further than this from the tracker's prediction is an outlier (a wrong
+  // stereo match, another bright thing) and left out; this many in a row is the target
+  // somewhere new, and the tracker starts again from it.
+  double outlier_gate_mm = 250;
+  int outliers_to_reacquire = 3;
+  // The commanded rates are capped at this, per axis: a tracker upset can ask no more.
+  double max_rate_deg_s = 200;
+  // Saccadic suppression: for this long after a saccade is commanded, the frames still
+  // in flight (exposed before the eyes landed) show the target off-centre and would
+  // trigger it again; they steer pursuit only.
+  double saccade_suppression_s = 0.15;
 
   // InvalidArgument naming the first value out of range.
   void validate() const;
@@ -76,9 +87,9 @@ class GazeController {
                  const GazeControllerOptions& options = {});
 
   // The command for this sighting, given the head's and FLANGE's state now (the latest
-  // telemetry). nullopt when neither eye sees the target (the caller holds, or searches).
-  // Unreachable/InvalidArgument never escape: a target the head cannot fixate (behind it,
-  // inside the altitude circle) gives nullopt too.
+  // telemetry). nullopt when neither eye sees the target (the caller holds, or searches),
+  // or the target cannot be fixated (behind the head, inside the altitude circle), or
+  // any value came out not finite: nothing throws.
   std::optional<GazeCommand> on_sighting(const TargetSighting& sighting, double now_host_us, const HeadAngles& head_now,
                                          const Pose<Lab, Flange>& flange_now);
   void reset() { tracking_ = false; }
@@ -92,6 +103,8 @@ class GazeController {
   Intrinsics left_, right_;
   GazeControllerOptions options_;
   bool tracking_ = false;
+  int outliers_in_a_row_ = 0;
+  double suppress_saccades_until_us_ = -1e300;
   Eigen::Vector3d position_mm_ = Eigen::Vector3d::Zero(), velocity_mm_s_ = Eigen::Vector3d::Zero();
   double estimate_us_ = 0;  // the instant position_mm_ is for
   double depth_mm_;         // the last stereo depth along the eye's ray

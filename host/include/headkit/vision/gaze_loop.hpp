@@ -23,7 +23,8 @@ class HeadClient;
 
 namespace headkit::vision {
 
-// What the loop needs of a head.
+// What the loop needs of a head. Called from the loop's thread; an implementation may
+// run threads of its own (commander_for's does) and is then safe against them.
 class HeadCommander {
  public:
   virtual ~HeadCommander() = default;
@@ -32,6 +33,8 @@ class HeadCommander {
   virtual Pose<Lab, Flange> flange_now() = 0;
   virtual void saccade(const HeadAngles& angles) = 0;
   virtual void pursue(const HeadAngles& angles, const HeadRates& rates, double at_host_us) = 0;
+  // No more pursuit: the loop has ended (or failed). The head comes to rest.
+  virtual void stop_pursuit() = 0;
 };
 
 // A head through its client: saccades by move_to, pursuit by track(), the angles from its
@@ -40,6 +43,8 @@ class HeadCommander {
 // of its own sends the last pursuit target again every 20 ms along its rates, for up to
 // 0.3 s, so that a frame late by a few frame times does not have the firmware's pursuit
 // timeout (100 ms) stop the head; a program stalled longer than that is stopped by it.
+// stop_pursuit() ends the resending at once: the firmware's timeout then brings the head
+// to rest within 100 ms plus its braking.
 std::unique_ptr<HeadCommander> commander_for(device::HeadClient& head, FlangeAt flange);
 
 struct GazeLoopOptions {
@@ -72,7 +77,9 @@ struct GazeLoopRun {
 };
 
 // Runs the loop. The retinal error is the target's detected image from each camera's
-// principal point. DeviceTimeout from the camera source or the head passes through.
+// principal point. The head's and the source's errors pass through (DeviceTimeout,
+// DeviceLost, DeviceFault, CommandRefused: a target the firmware refused), after
+// head.stop_pursuit(), which also ends every run.
 GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeController& controller,
                           const GazeLoopOptions& options = {});
 

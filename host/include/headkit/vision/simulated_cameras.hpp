@@ -47,10 +47,14 @@ struct SimulatedCameraOptions {
 
 // The head's angles at a host instant; nullopt while that instant's state is not known yet.
 using HeadAnglesAt = std::function<std::optional<HeadAngles>(double host_us)>;
+// Whether an instant's state can still arrive (false: it is older than anything the
+// source keeps, and waiting for it is pointless). Optional beside a HeadAnglesAt.
+using HeadStateCanArrive = std::function<bool(double host_us)>;
 // FLANGE in LAB at a host instant (an arm's track, or a fixed pose).
 using FlangeAt = std::function<Pose<Lab, Flange>(double host_us)>;
 
 HeadAnglesAt head_angles_from(const device::HeadTrack& track);  // the track must outlive it
+HeadStateCanArrive head_state_can_arrive(const device::HeadTrack& track);
 FlangeAt fixed_flange(const Pose<Lab, Flange>& flange);
 
 class SimulatedCameras : public CameraSource {
@@ -58,10 +62,13 @@ class SimulatedCameras : public CameraSource {
   // The scene's time 0 and frame 0's exposure start are the clock's instant at
   // construction. InvalidArgument from the options or a camera model.
   SimulatedCameras(Scene scene, const HeadGeometry& geometry, const Intrinsics& left, const Intrinsics& right,
-                   HeadAnglesAt head_at, FlangeAt flange_at, const SimulatedCameraOptions& options, HostClock clock);
+                   HeadAnglesAt head_at, FlangeAt flange_at, const SimulatedCameraOptions& options, HostClock clock,
+                   HeadStateCanArrive can_arrive = nullptr);
 
-  // Throws DeviceTimeout if the head's state at an exposure does not arrive within
-  // options.head_state_wait_s, or (timeout_s) when the next frame is further off than that.
+  // Blocks until the next frame's delivery (at most timeout_s away: DeviceTimeout at once
+  // if it is further), then for the head's state at its exposure (at most
+  // options.head_state_wait_s: DeviceTimeout; at once if `can_arrive` says it never
+  // will), then renders the pair (about 12 ms at 512 x 512).
   std::optional<StereoFrame> next(double timeout_s = 1.0) override;
   const Intrinsics& intrinsics(Eye eye) const override;
   double frame_hz() const override { return options_.frame_hz; }
@@ -85,6 +92,7 @@ class SimulatedCameras : public CameraSource {
   ViewRenderer left_, right_;
   HeadAnglesAt head_at_;
   FlangeAt flange_at_;
+  HeadStateCanArrive can_arrive_;
   SimulatedCameraOptions options_;
   HostClock clock_;
   double start_us_;

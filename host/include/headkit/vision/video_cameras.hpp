@@ -9,7 +9,9 @@
 // source's opening, delivered as fast as they are read unless `pace` is set. The head's
 // and the arm's state at the stamp come from the functions given, when given.
 //
-// next() blocks on VideoCapture::read, on the calling thread.
+// next() blocks on VideoCapture's grab and retrieve, on the calling thread, for as long as
+// the backend does (VideoCapture has no timeout of its own to give it), then up to
+// head_state_wait_s for the head's state at the stamp.
 #pragma once
 
 #include <memory>
@@ -27,6 +29,9 @@ struct VideoCameraOptions {
   bool pace = false;       // file: deliver each frame at its time, not at once
   HeadAnglesAt head_at;    // optional
   FlangeAt flange_at;      // optional
+  // How long a frame waits for head_at to know its stamp (telemetry arrives a few ms after
+  // its instant); then the frame goes without the head's state.
+  double head_state_wait_s = 0.25;
 };
 
 class VideoCameras : public CameraSource {
@@ -40,7 +45,8 @@ class VideoCameras : public CameraSource {
                VideoCameraOptions options, HostClock clock);
 
   // nullopt when a file ends (or the two files' lengths differ and one has ended).
-  // DeviceError if a side-by-side frame has an odd width.
+  // DeviceLost when a live camera gives no frame (unplugged, its stream ended);
+  // DeviceError if a side-by-side frame has an odd width. timeout_s is not used: see above.
   std::optional<StereoFrame> next(double timeout_s = 1.0) override;
   const Intrinsics& intrinsics(Eye eye) const override { return eye == Eye::left ? left_model_ : right_model_; }
   double frame_hz() const override { return frame_hz_; }
