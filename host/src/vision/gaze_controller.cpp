@@ -59,15 +59,15 @@ std::optional<Point<Lab>> GazeController::locate(const TargetSighting& s, const 
       return lab;
     }
   }
+  // One eye: along its ray, at the last stereo depth.
   Pixel ideal;
   if (s.left_px && left_.try_undistort(*s.left_px, ideal)) {
-    return left_eye.origin() +
-           (left_eye * Direction<frame::CamPos<Eye::left>>(left_.unit_ray_through(*s.left_px))).vector() * depth_mm_;
+    const Ray<Lab> ray = back_project(left_, left_eye, *s.left_px);
+    return ray.origin + ray.direction.vector() * depth_mm_;
   }
   if (s.right_px && right_.try_undistort(*s.right_px, ideal)) {
-    return right_eye.origin() +
-           (right_eye * Direction<frame::CamPos<Eye::right>>(right_.unit_ray_through(*s.right_px))).vector() *
-               depth_mm_;
+    const Ray<Lab> ray = back_project(right_, right_eye, *s.right_px);
+    return ray.origin + ray.direction.vector() * depth_mm_;
   }
   return std::nullopt;
 }

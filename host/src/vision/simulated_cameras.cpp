@@ -26,6 +26,17 @@ void SimulatedCameraOptions::validate() const {
   if (!why.str().empty()) throw InvalidArgument("simulated cameras: " + why.str());
 }
 
+std::optional<HeadAngles> wait_for_head_state(const HeadAnglesAt& head_at, double exposure_us, const HostClock& clock,
+                                              double wait_s, const HeadStateCanArrive& can_arrive) {
+  std::optional<HeadAngles> head = head_at(exposure_us);
+  const double give_up_us = clock.now_us() + 1e6 * wait_s;
+  while (!head && clock.now_us() < give_up_us && !(can_arrive && !can_arrive(exposure_us))) {
+    clock.sleep_until_us(clock.now_us() + 1000);
+    head = head_at(exposure_us);
+  }
+  return head;
+}
+
 HeadAnglesAt head_angles_from(const device::HeadTrack& track) {
   return [&track](double host_us) { return track.at(host_us); };
 }
@@ -96,19 +107,15 @@ std::optional<StereoFrame> SimulatedCameras::next(double timeout_s) {
   clock_.sleep_until_us(delivery_us);
   // The head's state at the exposure: telemetry reaches the host a little after its
   // instant, so wait for it (a frame delivered with no delay asks at once).
-  std::optional<HeadAngles> head = head_at_(exposure_us);
-  const double give_up_us = clock_.now_us() + 1e6 * options_.head_state_wait_s;
-  while (!head) {
+  const std::optional<HeadAngles> head = wait_for_head_state(head_at_, exposure_us, clock_, options_.head_state_wait_s,
+                                                             can_arrive_);
+  if (!head) {
     const bool never = can_arrive_ && !can_arrive_(exposure_us);
-    if (never || clock_.now_us() >= give_up_us) {
-      std::ostringstream why;
-      why << "simulated cameras: no head state at frame " << k << "'s exposure (host " << exposure_us / 1e3 << " ms) ";
-      if (never) why << "and none can come: it is older than the head's telemetry track holds";
-      else why << "within " << options_.head_state_wait_s * 1e3 << " ms: is the head's telemetry running?";
-      throw device::DeviceTimeout(why.str());
-    }
-    clock_.sleep_until_us(clock_.now_us() + 1000);
-    head = head_at_(exposure_us);
+    std::ostringstream why;
+    why << "simulated cameras: no head state at frame " << k << "'s exposure (host " << exposure_us / 1e3 << " ms) ";
+    if (never) why << "and none can come: it is older than the head's telemetry track holds";
+    else why << "within " << options_.head_state_wait_s * 1e3 << " ms: is the head's telemetry running?";
+    throw device::DeviceTimeout(why.str());
   }
   const Pose<Lab, Flange> flange = flange_at_(exposure_us);
   const double delivered = std::max(clock_.now_us(), delivery_us);

@@ -78,12 +78,7 @@ CameraFrame VideoCameras::frame_of(Eye eye, cv::Mat image, double exposure_us, d
   frame.exposure_host_us = exposure_us;
   frame.delivered_host_us = delivered_us;
   if (options_.head_at) {
-    frame.head = options_.head_at(exposure_us);
-    const double give_up_us = clock_.now_us() + 1e6 * options_.head_state_wait_s;
-    while (!frame.head && clock_.now_us() < give_up_us) {
-      clock_.sleep_until_us(clock_.now_us() + 1000);
-      frame.head = options_.head_at(exposure_us);
-    }
+    frame.head = wait_for_head_state(options_.head_at, exposure_us, clock_, options_.head_state_wait_s);
   }
   if (options_.flange_at) frame.flange = options_.flange_at(exposure_us);
   frame.image = grey_of(image);

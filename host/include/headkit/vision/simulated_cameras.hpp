@@ -53,6 +53,12 @@ using HeadStateCanArrive = std::function<bool(double host_us)>;
 // FLANGE in LAB at a host instant (an arm's track, or a fixed pose).
 using FlangeAt = std::function<Pose<Lab, Flange>(double host_us)>;
 
+// The head's state at `exposure_us`, polled every millisecond on `clock` until it is known,
+// for at most wait_s, or until `can_arrive` (when given) says it never will: nullopt then.
+// Telemetry reaches the host a few ms after its instant; a camera source waits for it.
+std::optional<HeadAngles> wait_for_head_state(const HeadAnglesAt& head_at, double exposure_us, const HostClock& clock,
+                                              double wait_s, const HeadStateCanArrive& can_arrive = nullptr);
+
 HeadAnglesAt head_angles_from(const device::HeadTrack& track);  // the track must outlive it
 HeadStateCanArrive head_state_can_arrive(const device::HeadTrack& track);
 FlangeAt fixed_flange(const Pose<Lab, Flange>& flange);
