@@ -31,6 +31,19 @@ headkit_strict(headkit_cli_device_tests)
 # compile or another simulator (CI once saw 2.2 px so, under ASan on 2 cores).
 gtest_discover_tests(headkit_cli_device_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
 
+# `headkit watch` against headkit-sim (real time, alone, as the device tests), where the
+# CLI has it (headkit::vision built).
+if(TARGET headkit_vision)
+  add_executable(headkit_cli_watch_tests test_cli_watch.cpp)
+  target_include_directories(headkit_cli_watch_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+  target_link_libraries(headkit_cli_watch_tests PRIVATE headkit::host GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(headkit_cli_watch_tests PRIVATE HEADKIT_CLI_PATH="$<TARGET_FILE:headkit_cli>"
+    HEADKIT_SIM_DEFAULT="$<TARGET_FILE:headkit-sim>")
+  add_dependencies(headkit_cli_watch_tests headkit_cli headkit-sim)
+  headkit_strict(headkit_cli_watch_tests)
+  gtest_discover_tests(headkit_cli_watch_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endif()
+
 # `headkit urdf` through the CLI, where urdfdom is installed (tools/test.sh insists).
 include(HeadkitUrdf)
 if(HEADKIT_URDF_YARDSTICK_FOUND)

@@ -3,8 +3,11 @@
 // past a still head: the predictor, which stamps each sighting at its exposure, puts the
 // target where it is at the command's instant; the delay-free controller, which stamps it
 // on arrival, a visual delay behind. An outlier is left out, a target that jumped is
-// taken up again, rates are capped, and nothing not finite comes out.
+// taken up again, rates are capped, and nothing not finite comes out. The vestibular
+// feed-forward turns the eyes against FLANGE's own motion.
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 #include "headkit/aiming.hpp"
 #include "headkit/angles.hpp"
@@ -56,7 +59,7 @@ TEST(GazeController, ThePredictorPutsTheTargetWhereItIsNowAndTheDelayFreeOneADel
         const double exposure = k * kFrame_us;
         const double now = exposure + delay_us;
         const auto command = controller.on_sighting(stage.sighting_of(at(exposure), exposure), now, stage.head,
-                                                    Pose<Lab, Flange>());
+                                                    Pose<Lab, Flange>(), FlangeTwist{});
         ASSERT_TRUE(command);
         error_mm = (command->target_lab.vector() - at(command->at_host_us)).norm();
       }
@@ -76,19 +79,31 @@ TEST(GazeController, AnOutlierIsLeftOutAndATargetThatJumpedIsTakenUpAgain) {
   GazeController controller(stage.geometry, stage.camera, stage.camera, o);
   const auto feed = [&](const Eigen::Vector3d& target, int k) {
     return controller.on_sighting(stage.sighting_of(target, k * kFrame_us), k * kFrame_us + 50e3, stage.head,
-                                  Pose<Lab, Flange>());
+                                  Pose<Lab, Flange>(), FlangeTwist{});
   };
   for (int k = 0; k < 20; ++k) ASSERT_TRUE(feed(stage.start, k));
   const Eigen::Vector3d elsewhere = stage.start + stage.side * 600;
   const auto after_one = feed(elsewhere, 20);  // one wrong sighting
   ASSERT_TRUE(after_one);
   EXPECT_LT((after_one->target_lab.vector() - stage.start).norm(), 1.0);
+  EXPECT_EQ(after_one->kind, GazeCommand::Kind::pursuit) << "an outlier triggers no saccade (to the old place)";
   ASSERT_TRUE(feed(stage.start, 21));
-  // The target really moved: after outliers_to_reacquire sightings there, it is taken up.
+  // Outliers that do not agree with one another (two wrong places by turns) are never
+  // taken for the target.
+  const Eigen::Vector3d other = stage.start - stage.side * 600;
+  for (int k = 22; k < 30; ++k) {
+    const auto c = feed(k % 2 == 0 ? elsewhere : other, k);
+    ASSERT_TRUE(c);
+    EXPECT_LT((c->target_lab.vector() - stage.start).norm(), 1.0) << "frame " << k;
+  }
+  ASSERT_TRUE(feed(stage.start, 30));
+  // The target really moved: after outliers_to_reacquire sightings there, it is taken up,
+  // and the eyes saccade to it.
   std::optional<GazeCommand> last;
-  for (int k = 22; k < 22 + o.outliers_to_reacquire; ++k) last = feed(elsewhere, k);
+  for (int k = 31; k < 31 + o.outliers_to_reacquire; ++k) last = feed(elsewhere, k);
   ASSERT_TRUE(last);
   EXPECT_LT((last->target_lab.vector() - elsewhere).norm(), 1.0);
+  EXPECT_EQ(last->kind, GazeCommand::Kind::saccade);
 }
 
 TEST(GazeController, RatesAreCappedAndNothingNotFiniteComesOut) {
@@ -102,7 +117,7 @@ TEST(GazeController, RatesAreCappedAndNothingNotFiniteComesOut) {
   for (int k = 0; k < 10; ++k) {
     const Eigen::Vector3d target = stage.start + stage.side * (k * 300.0);  // 9 m/s
     const auto command = controller.on_sighting(stage.sighting_of(target, k * kFrame_us), k * kFrame_us + 50e3,
-                                                stage.head, Pose<Lab, Flange>());
+                                                stage.head, Pose<Lab, Flange>(), FlangeTwist{});
     if (!command) continue;
     for (double r : {command->rates.alt_rad_s, command->rates.az_left_rad_s, command->rates.az_right_rad_s}) {
       EXPECT_LE(std::abs(r), cap + 1e-12);
@@ -115,10 +130,10 @@ TEST(GazeController, RatesAreCappedAndNothingNotFiniteComesOut) {
   TargetSighting bad = stage.sighting_of(stage.start, 0);
   bad.left_px = Pixel(NAN, 10);
   bad.right_px = Pixel(10, INFINITY);
-  EXPECT_FALSE(fresh.on_sighting(bad, 50e3, stage.head, Pose<Lab, Flange>()));
+  EXPECT_FALSE(fresh.on_sighting(bad, 50e3, stage.head, Pose<Lab, Flange>(), FlangeTwist{}));
   bad.left_px.reset();
   bad.right_px.reset();
-  EXPECT_FALSE(fresh.on_sighting(bad, 50e3, stage.head, Pose<Lab, Flange>()));
+  EXPECT_FALSE(fresh.on_sighting(bad, 50e3, stage.head, Pose<Lab, Flange>(), FlangeTwist{}));
 }
 
 TEST(GazeController, BadOptionsAreRefusedNamingTheValue) {
@@ -133,6 +148,55 @@ TEST(GazeController, BadOptionsAreRefusedNamingTheValue) {
   o = {};
   o.max_rate_deg_s = -1;
   EXPECT_THROW(GazeController(HeadGeometry{}, Intrinsics{}, Intrinsics{}, o), InvalidArgument);
+}
+
+// The vestibulo-ocular feed-forward: a target still in LAB while FLANGE moves. The
+// command fixates it from where FLANGE will be at the command's instant, and its rates are
+// what keeps it fixated as FLANGE goes on moving: checked against the derivative of
+// fixate() itself, by differences, over random twists. Off, the rates are the target's
+// own (none).
+TEST(GazeController, TheVestibularFeedForwardTurnsTheEyesAgainstFlangesOwnMotion) {
+  auto rng = test::make_rng(1805);
+  const Stage stage;
+  for (int trial = 0; trial < 40; ++trial) {
+    FlangeTwist twist;
+    twist.linear_mm_s = Eigen::Vector3d(test::uniform(rng, -300, 300), test::uniform(rng, -300, 300),
+                                        test::uniform(rng, -300, 300));
+    twist.angular_rad_s = Eigen::Vector3d(test::uniform(rng, -1, 1), test::uniform(rng, -1, 1),
+                                          test::uniform(rng, -1, 1));
+    // FLANGE in LAB along the constant twist, at identity at t = 0 (the frame's exposure).
+    const auto flange_at = [&](double t_s) {
+      const Eigen::Vector3d turn = twist.angular_rad_s * t_s;
+      const Eigen::Matrix3d r = turn.norm() > 0 ? Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix()
+                                                : Eigen::Matrix3d::Identity();
+      return Pose<Lab, Flange>(RigidTransform(r, twist.linear_mm_s * t_s));
+    };
+    for (bool vestibular : {true, false}) {
+      GazeControllerOptions o;
+      o.vestibular = vestibular;
+      GazeController controller(stage.geometry, stage.camera, stage.camera, o);
+      TargetSighting s = stage.sighting_of(stage.start, 0);
+      s.flange_at_exposure = flange_at(0);
+      const double now_s = 0.05;
+      const auto command = controller.on_sighting(s, now_s * 1e6, stage.head, flange_at(now_s), twist);
+      ASSERT_TRUE(command);
+      EXPECT_LT((command->target_lab.vector() - stage.start).norm(), 1e-6) << "a still target";
+      const double then_s = now_s + o.lead_s;
+      const Pose<Lab, Flange> flange_then = vestibular ? flange_at(then_s) : flange_at(now_s);
+      const HeadAngles want = fixate(stage.geometry, flange_then.inverse() * Point<Lab>(stage.start));
+      EXPECT_NEAR(command->angles.alt_rad, want.alt_rad, 1e-6);
+      EXPECT_NEAR(command->angles.az_left_rad, want.az_left_rad, 1e-6);
+      EXPECT_NEAR(command->angles.az_right_rad, want.az_right_rad, 1e-6);
+      const double h = 1e-4;
+      const HeadAngles a = fixate(stage.geometry, flange_at(then_s - h).inverse() * Point<Lab>(stage.start));
+      const HeadAngles b = fixate(stage.geometry, flange_at(then_s + h).inverse() * Point<Lab>(stage.start));
+      const double tolerance = 1e-4 + 1e-3 * twist.angular_rad_s.norm();
+      EXPECT_NEAR(command->rates.alt_rad_s, vestibular ? (b.alt_rad - a.alt_rad) / (2 * h) : 0, tolerance);
+      EXPECT_NEAR(command->rates.az_left_rad_s, vestibular ? (b.az_left_rad - a.az_left_rad) / (2 * h) : 0, tolerance);
+      EXPECT_NEAR(command->rates.az_right_rad_s, vestibular ? (b.az_right_rad - a.az_right_rad) / (2 * h) : 0,
+                  tolerance);
+    }
+  }
 }
 
 }  // namespace

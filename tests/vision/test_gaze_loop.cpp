@@ -8,10 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "headkit/aiming.hpp"
 #include "headkit/angles.hpp"
+#include "headkit/stereo.hpp"
 #include "headkit/vision/gaze_loop.hpp"
 #include "virtual_head.hpp"
 
@@ -25,30 +28,44 @@ struct Scenario {
   double delay_ms = 50;  // visual: exposure / 2 + transport
   DelayHandling handling = DelayHandling::predictor;
   double duration_s = 3.0;
+  // FLANGE swaying (0: still): its peak rate about an axis between up and sideways, and
+  // 150 mm/s of sway sideways, at 0.5 Hz; the ball then stands still ahead.
+  double sway_deg_s = 0;
+  bool vestibular = true;
+  // The ball, still ahead, jumps this far sideways (about the eyes) at jump_at_s (0: no jump).
+  double jump_deg = 0;
+  double jump_at_s = 1.5;
 };
 
 struct Outcome {
   GazeLoopFigures figures;
   double early_rms_px = 0;      // the first 0.3 s, before the figures' window: where it started
   double vergence_rms_deg = 0;  // the eyes' vergence against the ball's, after settling
+  // Where the eyes' optical axes actually meet (the head's angles at each exposure),
+  // median distance from the eyes' midpoint, against the ball's: the depth vergence implies.
   double depth_from_vergence_mm = 0;
+  double ball_depth_mm = 0;
+  // A jump: from the exposure of the first frame that shows the ball where it jumped to,
+  // until the saccade was commanded, and until a frame exposed with both eyes within 2 px.
+  double saccade_command_ms = NAN;
+  double saccade_landed_ms = NAN;
 };
 
 struct Stage {
   HeadGeometry geometry;
   Intrinsics camera;
   Point<Lab> eyes_mid;
-  Eigen::Vector3d ahead, up;
+  Eigen::Vector3d ahead, up, side;
   Stage() {
     const auto l0 = cam_pos<Eye::left>(geometry, HeadAngles{});
     const auto r0 = cam_pos<Eye::right>(geometry, HeadAngles{});
     eyes_mid = Point<Lab>((l0.origin().vector() + r0.origin().vector()) / 2);
     ahead = l0.axis_z().vector();
     up = -l0.axis_y().vector();
+    side = up.cross(ahead).normalized();
   }
   Scene scene() const {
     Scene s;
-    const Eigen::Vector3d side = up.cross(ahead).normalized();
     s.planes.emplace_back(eyes_mid + ahead * 3000, side, -up, 6.0, 11, 105, 50);
     return s;
   }
@@ -59,23 +76,40 @@ struct Stage {
     o.transport_delay_s = std::max(delay_ms / 1e3 - o.exposure_s / 2, 0.0);
     return o;
   }
+  FlangeAt flange(const Scenario& sc) const {
+    if (sc.sway_deg_s == 0) return fixed_flange(Pose<Lab, Flange>::identity());
+    device::SwayMotion sway;  // about FLANGE at LAB's origin
+    sway.direction = side;
+    sway.peak_speed_mm_s = 150;
+    sway.axis = (up + 0.5 * side).normalized();
+    sway.peak_rate_rad_s = deg_to_rad(sc.sway_deg_s);
+    sway.frequency_hz = 0.5;
+    return swaying_flange(sway, 0);
+  }
 };
 
 Outcome run(const Scenario& sc) {
   const Stage stage;
-  // The ball circles the eyes' midpoint 1.5 m out, crossing straight ahead half-way.
+  const Point<Lab> ahead = stage.eyes_mid + stage.ahead * 1500;
+  // The ball circles the eyes' midpoint 1.5 m out, crossing straight ahead half-way; or
+  // stands still ahead, or jumps.
   const Point<Lab> start = stage.eyes_mid +
                            Eigen::AngleAxisd(deg_to_rad(-sc.speed_deg_s * sc.duration_s / 2), stage.up) *
                                (stage.ahead * 1500);
-  const BallPath path = circling(stage.eyes_mid, stage.up, start, sc.speed_deg_s);
+  const Point<Lab> jumped_to = stage.eyes_mid +
+                               Eigen::AngleAxisd(deg_to_rad(sc.jump_deg), stage.up) * (stage.ahead * 1500);
+  const BallPath path = sc.jump_deg != 0 ? jumping(ahead, jumped_to, sc.jump_at_s)
+                                         : circling(stage.eyes_mid, stage.up, start, sc.speed_deg_s);
   Scene scene = stage.scene();
   scene.balls.push_back({"ball", path, 25, 240});
-  VirtualHead head(fixate(stage.geometry, Point<Flange>(start.vector())));
+  const FlangeAt flange = stage.flange(sc);
+  VirtualHead head(fixate(stage.geometry, flange(0).inverse() * path(0)), flange);
   SimulatedCameras cameras(
-      scene, stage.geometry, stage.camera, stage.camera, [&head](double t) { return head.track().at(t); },
-      fixed_flange(Pose<Lab, Flange>()), stage.cameras(sc.delay_ms), head.clock());
+      scene, stage.geometry, stage.camera, stage.camera, [&head](double t) { return head.track().at(t); }, flange,
+      stage.cameras(sc.delay_ms), head.clock());
   GazeControllerOptions o;
   o.delay = sc.handling;
+  o.vestibular = sc.vestibular;
   GazeController controller(stage.geometry, stage.camera, stage.camera, o);
   GazeLoopOptions loop;
   loop.duration_s = sc.duration_s;
@@ -88,29 +122,55 @@ Outcome run(const Scenario& sc) {
   }
   out.early_rms_px = figures_of(early, stage.camera, stage.camera, 0).rms_px;
   double sum2 = 0;
-  int n = 0;
+  std::vector<double> met_depths, ball_depths;
   for (const RetinalSample& s : result.samples) {
     if (s.exposure_host_us < 1e6 * loop.settle_s) continue;
-    const double t = s.exposure_host_us + cameras.start_host_us();
+    const double t = s.exposure_host_us + result.start_host_us;
     const auto h = head.track().at(t);
     if (!h) continue;
-    const HeadAngles want = fixate(stage.geometry, Point<Flange>(cameras.ball_at(0, t).vector()));
+    const Point<Flange> ball = flange(t).inverse() * cameras.ball_at(0, t);
+    const HeadAngles want = fixate(stage.geometry, ball);
     const double e = (h->az_left_rad - h->az_right_rad) - (want.az_left_rad - want.az_right_rad);
     sum2 += e * e;
-    ++n;
+    const StereoRig rig(stage.geometry, *h, stage.camera, stage.camera);
+    const Pixel centre(stage.camera.centre_x_px, stage.camera.centre_y_px);
+    const StereoPoint met = rig.triangulate(StereoMethod::midpoint, centre, centre);
+    const auto mid_in_flange = [&](const HeadAngles& a) -> Eigen::Vector3d {
+      return (cam_pos<Eye::left>(stage.geometry, a).origin().vector() +
+              cam_pos<Eye::right>(stage.geometry, a).origin().vector()) /
+             2;
+    };
+    if (met.ok()) met_depths.push_back((met.point.vector() - mid_in_flange(*h)).norm());
+    ball_depths.push_back((ball.vector() - mid_in_flange(*h)).norm());
   }
-  out.vergence_rms_deg = n > 0 ? rad_to_deg(std::sqrt(sum2 / n)) : NAN;
-  out.depth_from_vergence_mm = result.figures.median_depth_mm;
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) return std::nan("");
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  out.vergence_rms_deg = ball_depths.empty() ? std::nan("")
+                                             : rad_to_deg(std::sqrt(sum2 / static_cast<double>(ball_depths.size())));
+  out.depth_from_vergence_mm = median(met_depths);
+  out.ball_depth_mm = median(ball_depths);
+  if (sc.jump_deg != 0) {
+    const SaccadeLatency l = saccade_latency_of(result.samples,
+                                                1e6 * sc.jump_at_s + cameras.start_host_us() - result.start_host_us,
+                                                stage.camera, stage.camera);
+    out.saccade_command_ms = l.commanded_ms;
+    out.saccade_landed_ms = l.on_target_ms;
+  }
   return out;
 }
 
 void print(const Scenario& sc, const Outcome& o) {
   const GazeLoopFigures& f = o.figures;
   std::printf(
-      "%-10s %4.0f deg/s %4.0f ms: retinal RMS %7.2f px worst %7.2f px (halves %6.2f -> %6.2f) lost %2d/%2d "
-      "saccades %d; vergence RMS %.3f deg, depth %.0f mm\n",
-      delay_handling_name(sc.handling), sc.speed_deg_s, sc.delay_ms, f.rms_px, f.worst_px, f.first_half_rms_px,
-      f.second_half_rms_px, f.lost_frames, f.frames, f.saccades, o.vergence_rms_deg, o.depth_from_vergence_mm);
+      "%-10s %4.0f deg/s %4.0f ms%s: retinal RMS %7.2f px worst %7.2f px (halves %6.2f -> %6.2f) lost %2d/%2d "
+      "saccades %d; vergence RMS %.3f deg, axes meet at %.0f mm (ball %.0f mm)\n",
+      delay_handling_name(sc.handling), sc.speed_deg_s, sc.delay_ms,
+      sc.sway_deg_s != 0 ? (sc.vestibular ? " sway+VOR" : " sway, no VOR") : "", f.rms_px, f.worst_px,
+      f.first_half_rms_px, f.second_half_rms_px, f.lost_frames, f.frames, f.saccades, o.vergence_rms_deg,
+      o.depth_from_vergence_mm, o.ball_depth_mm);
 }
 
 TEST(GazeLoop, WithThePredictorPursuitStaysOnTheBallAtEverySpeedAndDelay) {
@@ -123,7 +183,7 @@ TEST(GazeLoop, WithThePredictorPursuitStaysOnTheBallAtEverySpeedAndDelay) {
       EXPECT_LT(o.figures.rms_px, 6.0) << speed << " deg/s, " << delay << " ms";
       EXPECT_LT(o.figures.worst_px, 20.0) << speed << " deg/s, " << delay << " ms";
       EXPECT_LT(o.vergence_rms_deg, 0.3);
-      EXPECT_NEAR(o.depth_from_vergence_mm, 1500, 100);
+      EXPECT_NEAR(o.depth_from_vergence_mm, o.ball_depth_mm, 100);
     }
   }
 }
@@ -149,6 +209,87 @@ TEST(GazeLoop, WithoutThePredictorTheLoopSteadyWithNoDelayRingsAt50msAndDiverges
   EXPECT_GT(diverging.figures.lost_frames, diverging.figures.frames / 4);
   EXPECT_GT(diverging.figures.rms_px, 4 * diverging.early_rms_px);
   EXPECT_GT(diverging.figures.rms_px, 50.0);
+}
+
+// The vestibulo-ocular behaviour: the ball stands still and FLANGE sways under the head
+// (up to 40 deg/s and 150 mm/s). With FLANGE's twist fed forward through the gaze
+// Jacobian, the eyes turn against the sway before any image shows it; with vision alone
+// (the predictor still on) they are a visual delay late, every swing.
+TEST(GazeLoop, TheVestibularFeedForwardHoldsAStillBallWhileFlangeSways) {
+  for (double delay : {50.0, 100.0}) {
+    Scenario with{0, delay, DelayHandling::predictor};
+    with.sway_deg_s = 40;
+    Scenario without = with;
+    without.vestibular = false;
+    const Outcome a = run(with), b = run(without);
+    print(with, a);
+    print(without, b);
+    EXPECT_EQ(a.figures.lost_frames, 0) << delay << " ms";
+    EXPECT_LT(a.figures.rms_px, 3.0) << delay << " ms";
+    EXPECT_GT(b.figures.rms_px, 3 * a.figures.rms_px) << delay << " ms";
+    EXPECT_LT(a.vergence_rms_deg, 0.3);
+  }
+}
+
+// A saccade to a ball that jumped 15 deg sideways: the latency from the exposure of the
+// first frame that shows it there until the saccade is commanded, and until a frame is
+// exposed with both eyes on it. The command waits for the visual delay and for a second
+// frame that agrees (one frame alone is an outlier: GazeControllerOptions). With the
+// predictor the eyes land and stay; the delay-free controller places the frames still
+// exposed during the saccade with the head's angles after it, and goes on jumping about.
+TEST(GazeLoop, ASaccadeReachesAJumpedBallAVisualDelayAndAFrameAfterTheFrameThatShowsIt) {
+  const double frame_ms = 1e3 / 30;
+  for (double delay : {50.0, 100.0}) {
+    double predictor_after_rms_px = 0;
+    for (DelayHandling handling : {DelayHandling::predictor, DelayHandling::none}) {
+      Scenario sc{0, delay, handling};
+      sc.jump_deg = 15;
+      const Outcome o = run(sc);
+      print(sc, o);
+      std::printf(
+          "  saccade: commanded %.0f ms, eyes on the ball in the frame exposed %.0f ms after the first that "
+          "showed it\n",
+          o.saccade_command_ms, o.saccade_landed_ms);
+      ASSERT_FALSE(std::isnan(o.saccade_command_ms)) << "no saccade after the jump";
+      EXPECT_GE(o.saccade_command_ms, delay + frame_ms - 5);
+      EXPECT_LT(o.saccade_command_ms, delay + 2 * frame_ms + 5);
+      if (handling == DelayHandling::predictor) {
+        ASSERT_FALSE(std::isnan(o.saccade_landed_ms)) << "the eyes never landed on it";
+        EXPECT_LT(o.saccade_landed_ms, delay + frame_ms + 200);
+        EXPECT_EQ(o.figures.saccades, 1);
+        predictor_after_rms_px = o.figures.second_half_rms_px;
+        EXPECT_LT(predictor_after_rms_px, 5.0) << "on the ball after the saccade";
+      } else {
+        EXPECT_GT(o.figures.second_half_rms_px, 10 * predictor_after_rms_px) << delay << " ms";
+      }
+    }
+  }
+}
+
+// saccade_latency_of on a made-up record: the frame that shows the target is the first
+// exposed at or after it appeared; the eyes are on it only with both eyes within on_px.
+TEST(GazeLoop, SaccadeLatencyCountsFromTheFrameThatShowsTheTarget) {
+  const Intrinsics camera;
+  const Pixel centre(camera.centre_x_px, camera.centre_y_px), off = centre + Pixel(40, 0);
+  std::vector<RetinalSample> samples;
+  for (int k = 0; k < 12; ++k) {
+    RetinalSample s;
+    s.exposure_host_us = k * 10e3;
+    s.handled_host_us = s.exposure_host_us + 50e3;
+    s.commanded = true;
+    s.kind = k == 4 ? GazeCommand::Kind::saccade : GazeCommand::Kind::pursuit;
+    s.left_px = k >= 8 ? centre + Pixel(1, 1) : off;
+    s.right_px = k >= 9 ? centre : off;  // the right eye lands a frame later
+    samples.push_back(s);
+  }
+  const SaccadeLatency l = saccade_latency_of(samples, 25e3, camera, camera);  // frame 3 shows it
+  EXPECT_DOUBLE_EQ(l.commanded_ms, (4 * 10e3 + 50e3 - 30e3) / 1e3);
+  EXPECT_DOUBLE_EQ(l.on_target_ms, (9 - 3) * 10.0);
+  EXPECT_TRUE(std::isnan(saccade_latency_of(samples, 200e3, camera, camera).commanded_ms)) << "no frame showed it";
+  for (RetinalSample& s : samples) s.kind = GazeCommand::Kind::pursuit;
+  const SaccadeLatency none = saccade_latency_of(samples, 25e3, camera, camera);
+  EXPECT_TRUE(std::isnan(none.commanded_ms));
+  EXPECT_TRUE(std::isnan(none.on_target_ms));
 }
 
 }  // namespace

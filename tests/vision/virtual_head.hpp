@@ -4,12 +4,14 @@
 // time since) at up to 300 deg/s and 5000 deg/s^2, braking time-optimally onto it, stepped
 // every millisecond; its angles go into a HeadTrack as the firmware's telemetry would. Its
 // clock moves only when slept on, and sleeping steps the head, so a loop of a few seconds
-// runs in the time its rendering takes.
+// runs in the time its rendering takes. FLANGE is where `flange` puts it (still, unless
+// told), on the same clock.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "headkit/device/head_track.hpp"
 #include "headkit/vision/gaze_loop.hpp"
@@ -23,7 +25,8 @@ class VirtualHead : public HeadCommander {
   static constexpr double kMaxAccel_rad_s2 = 5000 * 3.141592653589793 / 180;
   static constexpr double kStep_us = 1000;
 
-  explicit VirtualHead(const HeadAngles& start) : angle_{start.alt_rad, start.az_left_rad, start.az_right_rad} {
+  explicit VirtualHead(const HeadAngles& start, FlangeAt flange = fixed_flange(Pose<Lab, Flange>::identity()))
+      : angle_{start.alt_rad, start.az_left_rad, start.az_right_rad}, flange_(std::move(flange)) {
     reference_ = angle_;
     track_.add(now_, angles());
   }
@@ -33,7 +36,9 @@ class VirtualHead : public HeadCommander {
   }
   double now_us() override { return now_; }
   std::optional<HeadAngles> head_now() override { return angles(); }
-  Pose<Lab, Flange> flange_now() override { return Pose<Lab, Flange>::identity(); }
+  Pose<Lab, Flange> flange_now() override { return flange_(now_); }
+  FlangeTwist flange_twist_now() override { return flange_twist_of(flange_, now_); }
+  const FlangeAt& flange() const { return flange_; }
   void saccade(const HeadAngles& a) override {
     reference_ = {a.alt_rad, a.az_left_rad, a.az_right_rad};
     rate_ = {0, 0, 0};
@@ -81,6 +86,7 @@ class VirtualHead : public HeadCommander {
 
   double now_ = 0;
   std::array<double, 3> angle_{}, velocity_{}, reference_{}, rate_{};
+  FlangeAt flange_;
   double reference_at_us_ = 0;
   int saccades_ = 0, stops_ = 0;
   device::HeadTrack track_{4096};

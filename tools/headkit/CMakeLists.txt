@@ -45,6 +45,12 @@ if(HEADKIT_BUILD_CLI)
   add_dependencies(headkit_cli headkit-val-sim)  # --arm-sim starts it
   target_link_libraries(headkit_cli PRIVATE headkit::host headkit_device_process headkit_vision_session headkit_servo_tools
                         CLI11::CLI11 nlohmann_json::nlohmann_json)
+  # `watch` needs the cameras (headkit::vision, on OpenCV): built where they are.
+  if(TARGET headkit_vision)
+    target_sources(headkit_cli PRIVATE commands/watch.cpp watch_session.cpp)
+    target_link_libraries(headkit_cli PRIVATE headkit::vision)
+    target_compile_definitions(headkit_cli PRIVATE HEADKIT_CLI_HAS_WATCH)
+  endif()
   headkit_strict(headkit_cli)
   install(TARGETS headkit_cli RUNTIME DESTINATION bin)
 endif()

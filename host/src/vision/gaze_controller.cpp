@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "headkit/vision/gaze_controller.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -11,6 +12,19 @@
 #include "headkit/stereo.hpp"
 
 namespace headkit::vision {
+namespace {
+
+// FLANGE dt_s on along a constant twist (both in LAB; the rotation about FLANGE's origin).
+Pose<Lab, Flange> carried(const Pose<Lab, Flange>& flange, const FlangeTwist& twist, double dt_s) {
+  const Eigen::Vector3d turn = twist.angular_rad_s * dt_s;
+  const double angle = turn.norm();
+  const Eigen::Matrix3d rotation = angle > 0 ? Eigen::AngleAxisd(angle, turn / angle).toRotationMatrix()
+                                             : Eigen::Matrix3d::Identity();
+  return Pose<Lab, Flange>(
+      RigidTransform(rotation * flange.rotation(), flange.translation() + twist.linear_mm_s * dt_s));
+}
+
+}  // namespace
 
 const char* delay_handling_name(DelayHandling d) { return d == DelayHandling::none ? "delay-free" : "predictor"; }
 
@@ -73,8 +87,8 @@ std::optional<Point<Lab>> GazeController::locate(const TargetSighting& s, const 
 }
 
 std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sighting, double now_host_us,
-                                                       const HeadAngles& head_now,
-                                                       const Pose<Lab, Flange>& flange_now) {
+                                                       const HeadAngles& head_now, const Pose<Lab, Flange>& flange_now,
+                                                       const FlangeTwist& flange_twist_now) {
   // The predictor places the sighting with the head as it was at the exposure, at the
   // exposure's instant; the delay-free controller takes the image for now.
   const bool predict = options_.delay == DelayHandling::predictor;
@@ -93,6 +107,7 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
   // The alpha-beta tracker, at the sighting's instant; an outlier is left out unless the
   // target has plainly moved (several in a row).
   const double dt_s = (measured_us - estimate_us_) / 1e6;
+  bool left_out = false;
   if (!tracking_ || dt_s > 1.0) {  // first sight, or lost for long: start again from it
     position_mm_ = seen->vector();
     velocity_mm_s_.setZero();
@@ -103,9 +118,17 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
   } else {
     const Eigen::Vector3d predicted = position_mm_ + velocity_mm_s_ * dt_s;
     const Eigen::Vector3d residual = seen->vector() - predicted;
-    if (residual.norm() > options_.outlier_gate_mm && ++outliers_in_a_row_ < options_.outliers_to_reacquire) {
-      // Left out: the estimate stays where it was, and is carried forward below.
-    } else if (residual.norm() > options_.outlier_gate_mm) {
+    const bool outlier = residual.norm() > options_.outlier_gate_mm;
+    if (outlier) {
+      // Outliers count towards a re-acquisition only while they agree with one another.
+      const bool agrees = outliers_in_a_row_ > 0 &&
+                          (seen->vector() - last_outlier_mm_).norm() <= options_.outlier_gate_mm;
+      outliers_in_a_row_ = agrees ? outliers_in_a_row_ + 1 : 1;
+      last_outlier_mm_ = seen->vector();
+    }
+    if (outlier && outliers_in_a_row_ < options_.outliers_to_reacquire) {
+      left_out = true;  // the estimate stays where it was, and is carried forward below
+    } else if (outlier) {
       position_mm_ = seen->vector();  // somewhere new: start again from it
       velocity_mm_s_.setZero();
       estimate_us_ = measured_us;
@@ -125,10 +148,16 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
   command.target_velocity_mm_s = velocity_mm_s_;
   command.stereo = stereo;
   try {
-    const Point<Flange> in_flange = flange_now.inverse() * command.target_lab;
+    // Where FLANGE will be at the command's instant, and how it then moves (vestibular).
+    const FlangeTwist twist = options_.vestibular ? flange_twist_now : FlangeTwist{};
+    const Pose<Lab, Flange> flange_then = carried(flange_now, twist, options_.lead_s);
+    const Point<Flange> in_flange = flange_then.inverse() * command.target_lab;
     command.angles = fixate(geometry_, in_flange);
-    const Eigen::Vector3d rates = fixation_jacobian(geometry_, in_flange) *
-                                  (flange_now.rotation().transpose() * velocity_mm_s_);
+    // d(target in FLANGE)/dt: the target's own motion, and FLANGE's (the gaze Jacobian).
+    const Eigen::Vector3d target_rate_in_flange = flange_then.rotation().transpose() * velocity_mm_s_ +
+                                                  flange_point_velocity_jacobian(flange_then, command.target_lab) *
+                                                      twist.stacked();
+    const Eigen::Vector3d rates = fixation_jacobian(geometry_, in_flange) * target_rate_in_flange;
     const double cap = deg_to_rad(options_.max_rate_deg_s);
     command.rates = {std::clamp(rates.x(), -cap, cap), std::clamp(rates.y(), -cap, cap),
                      std::clamp(rates.z(), -cap, cap)};
@@ -154,7 +183,7 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
   };
   const bool far = off_axis_rad(left_, sighting.left_px) > threshold ||
                    off_axis_rad(right_, sighting.right_px) > threshold;
-  const bool suppressed = sighting.exposure_host_us < suppress_saccades_until_us_;
+  const bool suppressed = sighting.exposure_host_us < suppress_saccades_until_us_ || left_out;
   command.kind = far && !suppressed ? GazeCommand::Kind::saccade : GazeCommand::Kind::pursuit;
   if (command.kind == GazeCommand::Kind::saccade) {
     suppress_saccades_until_us_ = now_host_us + 1e6 * options_.saccade_suppression_s;

@@ -48,6 +48,7 @@ class ClientCommander : public HeadCommander {
     return newest ? head_.head_track().at(*newest) : std::nullopt;
   }
   Pose<Lab, Flange> flange_now() override { return flange_(now_us()); }
+  FlangeTwist flange_twist_now() override { return flange_twist_of(flange_, now_us()); }
   void saccade(const HeadAngles& angles) override {
     std::lock_guard<std::mutex> lock(mutex_);
     pursuing_ = false;
@@ -136,6 +137,7 @@ GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeContro
   } stop_on_exit{head};
   GazeLoopRun run;
   const double start_us = head.now_us();
+  run.start_host_us = start_us;
   std::optional<Pixel> last_left, last_right;
   while (head.now_us() - start_us < 1e6 * options.duration_s) {
     const auto pair = cameras.next(2.0);
@@ -155,7 +157,9 @@ GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeContro
       sighting.left_px = sample.left_px;
       sighting.right_px = sample.right_px;
       const double now = head.now_us();
-      if (const auto command = controller.on_sighting(sighting, now, *head_now, head.flange_now())) {
+      sample.handled_host_us = now;
+      if (const auto command = controller.on_sighting(sighting, now, *head_now, head.flange_now(),
+                                                      head.flange_twist_now())) {
         sample.commanded = true;
         sample.kind = command->kind;
         sample.depth_mm = command->depth_mm;
@@ -163,10 +167,14 @@ GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeContro
         else head.pursue(command->angles, command->rates, command->at_host_us);
       }
     }
+    if (options.on_frame) options.on_frame(*pair, sample);
     run.samples.push_back(sample);
   }
   // Stamps relative to the run's start, for figures_of's settle time.
-  for (RetinalSample& s : run.samples) s.exposure_host_us -= start_us;
+  for (RetinalSample& s : run.samples) {
+    s.exposure_host_us -= start_us;
+    if (s.handled_host_us != 0) s.handled_host_us -= start_us;
+  }
   run.figures = figures_of(run.samples, cameras.intrinsics(Eye::left), cameras.intrinsics(Eye::right),
                            options.settle_s);
   return run;
@@ -195,6 +203,28 @@ GazeLoopFigures figures_of(const std::vector<RetinalSample>& samples, const Intr
     f.median_depth_mm = depths[depths.size() / 2];
   }
   return f;
+}
+
+SaccadeLatency saccade_latency_of(const std::vector<RetinalSample>& samples, double appeared_us, const Intrinsics& left,
+                                  const Intrinsics& right, double on_px) {
+  const double nan = std::nan("");
+  SaccadeLatency latency{nan, nan};
+  const Pixel left_centre(left.centre_x_px, left.centre_y_px), right_centre(right.centre_x_px, right.centre_y_px);
+  const RetinalSample* shows = nullptr;
+  for (const RetinalSample& s : samples) {
+    if (shows == nullptr && s.exposure_host_us >= appeared_us) shows = &s;
+    if (shows == nullptr) continue;
+    if (std::isnan(latency.commanded_ms) && s.commanded && s.kind == GazeCommand::Kind::saccade) {
+      latency.commanded_ms = (s.handled_host_us - shows->exposure_host_us) / 1e3;
+    }
+    const bool on = s.left_px && s.right_px && (*s.left_px - left_centre).norm() < on_px &&
+                    (*s.right_px - right_centre).norm() < on_px;
+    if (!std::isnan(latency.commanded_ms) && on) {
+      latency.on_target_ms = (s.exposure_host_us - shows->exposure_host_us) / 1e3;
+      break;
+    }
+  }
+  return latency;
 }
 
 }  // namespace headkit::vision

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "headkit/vision/simulated_cameras.hpp"
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -50,6 +52,21 @@ HeadStateCanArrive head_state_can_arrive(const device::HeadTrack& track) {
 
 FlangeAt fixed_flange(const Pose<Lab, Flange>& flange) {
   return [flange](double) { return flange; };
+}
+
+FlangeAt swaying_flange(const device::SwayMotion& sway, double start_host_us) {
+  sway.at(0);  // InvalidArgument now, not on the first frame
+  return [sway, start_host_us](double host_us) { return sway.at(std::max(host_us - start_host_us, 0.0) / 1e6).pose; };
+}
+
+FlangeTwist flange_twist_of(const FlangeAt& flange, double host_us, double span_s) {
+  if (!(span_s > 0)) throw InvalidArgument("flange_twist_of: the span is not positive");
+  const Pose<Lab, Flange> before = flange(host_us - 1e6 * span_s), now = flange(host_us);
+  FlangeTwist twist;
+  twist.linear_mm_s = (now.translation() - before.translation()) / span_s;
+  const Eigen::AngleAxisd turn(now.rotation() * before.rotation().transpose());  // in LAB
+  twist.angular_rad_s = turn.axis() * (turn.angle() / span_s);
+  return twist;
 }
 
 SimulatedCameras::SimulatedCameras(Scene scene, const HeadGeometry& geometry, const Intrinsics& left,

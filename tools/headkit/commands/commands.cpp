@@ -17,6 +17,9 @@ void add_commands(CLI::App& app, Context& ctx) {
                     add_orbit_command}) {
     add(app, ctx);
   }
+#ifdef HEADKIT_CLI_HAS_WATCH
+  add_watch_command(app, ctx);
+#endif
 }
 
 }  // namespace headkit::cli

@@ -40,6 +40,7 @@ void add_flash_command(CLI::App& app, Context& ctx);
 void add_bringup_command(CLI::App& app, Context& ctx);
 void add_session_command(CLI::App& app, Context& ctx);
 void add_calibrate_command(CLI::App& app, Context& ctx);
+void add_watch_command(CLI::App& app, Context& ctx);
 void add_config_command(CLI::App& app, Context& ctx);
 // The arm, with --arm-port / --arm-sim.
 void add_arm_command(CLI::App& app, Context& ctx);

@@ -17,6 +17,15 @@
 // carried forward from the exposure to the command's instant along its velocity. Each
 // input keeps its own delay: the image its visual delay, the head its telemetry's.
 //
+// The vestibulo-ocular behaviour. When FLANGE moves (the arm, or a sway), the target
+// moves across the eyes although it stands still in LAB. The controller is given
+// FLANGE's twist now (the head's "vestibular" sense: the arm's own motion, with no visual
+// delay) and, with `vestibular` on, (1) fixates the target from where FLANGE will be at
+// the command's instant (now + lead_s along the twist), and (2) adds to the pursuit rates
+// the gaze Jacobian's counter-rotation for that twist (gaze_jacobian.hpp): the eyes turn
+// against the head's motion before any image shows it. Vision then corrects only what the
+// twist did not foresee.
+//
 // Pure: no I/O, no clock; one call per frame pair, from one thread.
 #pragma once
 
@@ -53,16 +62,21 @@ struct GazeControllerOptions {
   // The target's distance from the eyes when only one eye has seen it yet.
   double initial_depth_mm = 1500;
   // A sighting further than this from the tracker's prediction is an outlier (a wrong
-  // stereo match, another bright thing) and left out; this many in a row is the target
-  // somewhere new, and the tracker starts again from it.
+  // stereo match, another bright thing) and left out: it steers nothing and triggers no
+  // saccade. This many in a row, each within the gate of the one before, is the target
+  // somewhere new (it jumped): the tracker starts again from it, and the eyes saccade
+  // there. Each one more costs a saccade a frame of latency.
   double outlier_gate_mm = 250;
-  int outliers_to_reacquire = 3;
+  int outliers_to_reacquire = 2;
   // The commanded rates are capped at this, per axis: a tracker upset can ask no more.
   double max_rate_deg_s = 200;
   // Saccadic suppression: for this long after a saccade is commanded, the frames still
   // in flight (exposed before the eyes landed) show the target off-centre and would
   // trigger it again; they steer pursuit only.
   double saccade_suppression_s = 0.15;
+  // The vestibulo-ocular feed-forward from FLANGE's twist (above). Off: vision alone
+  // corrects the head's own motion, a visual delay late.
+  bool vestibular = true;
 
   // InvalidArgument naming the first value out of range.
   void validate() const;
@@ -87,11 +101,11 @@ class GazeController {
                  const GazeControllerOptions& options = {});
 
   // The command for this sighting, given the head's and FLANGE's state now (the latest
-  // telemetry). nullopt when neither eye sees the target (the caller holds, or searches),
-  // or the target cannot be fixated (behind the head, inside the altitude circle), or
-  // any value came out not finite: nothing throws.
+  // telemetry, FLANGE's pose and twist: origin velocity and angular velocity, in LAB). nullopt when neither eye sees
+  // the target (the caller holds, or searches), or the target cannot be fixated (behind the head, inside the altitude
+  // circle), or any value came out not finite: nothing throws.
   std::optional<GazeCommand> on_sighting(const TargetSighting& sighting, double now_host_us, const HeadAngles& head_now,
-                                         const Pose<Lab, Flange>& flange_now);
+                                         const Pose<Lab, Flange>& flange_now, const FlangeTwist& flange_twist_now);
   void reset() { tracking_ = false; }
   const GazeControllerOptions& options() const { return options_; }
 
@@ -104,6 +118,7 @@ class GazeController {
   GazeControllerOptions options_;
   bool tracking_ = false;
   int outliers_in_a_row_ = 0;
+  Eigen::Vector3d last_outlier_mm_ = Eigen::Vector3d::Zero();
   double suppress_saccades_until_us_ = -1e300;
   Eigen::Vector3d position_mm_ = Eigen::Vector3d::Zero(), velocity_mm_s_ = Eigen::Vector3d::Zero();
   double estimate_us_ = 0;  // the instant position_mm_ is for

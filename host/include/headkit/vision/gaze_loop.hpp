@@ -8,6 +8,7 @@
 // next() paces it).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -31,6 +32,7 @@ class HeadCommander {
   virtual double now_us() = 0;                       // the host clock the frames are stamped on
   virtual std::optional<HeadAngles> head_now() = 0;  // the latest known angles
   virtual Pose<Lab, Flange> flange_now() = 0;
+  virtual FlangeTwist flange_twist_now() = 0;  // origin velocity, angular velocity: LAB
   virtual void saccade(const HeadAngles& angles) = 0;
   virtual void pursue(const HeadAngles& angles, const HeadRates& rates, double at_host_us) = 0;
   // No more pursuit: the loop has ended (or failed). The head comes to rest.
@@ -38,23 +40,27 @@ class HeadCommander {
 };
 
 // A head through its client: saccades by move_to, pursuit by track(), the angles from its
-// telemetry track; FLANGE from `flange`. The client must outlive it. Targets beyond a soft
-// limit are clamped to 0.5 deg inside it (the firmware would refuse them whole). A thread
-// of its own sends the last pursuit target again every 20 ms along its rates, for up to
-// 0.3 s, so that a frame late by a few frame times does not have the firmware's pursuit
-// timeout (100 ms) stop the head; a program stalled longer than that is stopped by it.
-// stop_pursuit() ends the resending at once: the firmware's timeout then brings the head
-// to rest within 100 ms plus its braking.
+// telemetry track; FLANGE from `flange` (its twist by flange_twist_of). The client must outlive it. Targets beyond a
+// soft limit are clamped to 0.5 deg inside it (the firmware would refuse them whole). A thread of its own sends the
+// last pursuit target again every 20 ms along its rates, for up to 0.3 s, so that a frame late by a few frame times
+// does not have the firmware's pursuit timeout (100 ms) stop the head; a program stalled longer than that is stopped by
+// it. stop_pursuit() ends the resending at once: the firmware's timeout then brings the head to rest within 100 ms plus
+// its braking.
 std::unique_ptr<HeadCommander> commander_for(device::HeadClient& head, FlangeAt flange);
+
+struct RetinalSample;
 
 struct GazeLoopOptions {
   double duration_s = 3.0;
   double settle_s = 0.6;  // left out of the figures: the first saccade and its settling
   BlobDetectorOptions detector;
+  // Called on the loop's thread with each pair and what the loop made of it (a recorder).
+  std::function<void(const StereoFrame&, const RetinalSample&)> on_frame;
 };
 
 struct RetinalSample {
   double exposure_host_us = 0;
+  double handled_host_us = 0;              // when the loop had the pair and gave its command
   std::optional<Pixel> left_px, right_px;  // the target's image, where detected
   bool commanded = false;                  // a command followed this pair
   GazeCommand::Kind kind = GazeCommand::Kind::pursuit;
@@ -72,8 +78,9 @@ struct GazeLoopFigures {
 };
 
 struct GazeLoopRun {
-  std::vector<RetinalSample> samples;
+  std::vector<RetinalSample> samples;  // stamped from start_host_us
   GazeLoopFigures figures;
+  double start_host_us = 0;  // the host instant the run started
 };
 
 // Runs the loop. The retinal error is the target's detected image from each camera's
@@ -86,5 +93,17 @@ GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeContro
 // The figures of a recorded run (what run_gaze_loop returns), for `settle_s`.
 GazeLoopFigures figures_of(const std::vector<RetinalSample>& samples, const Intrinsics& left, const Intrinsics& right,
                            double settle_s);
+
+// A saccade's latency in a recorded run, for a target that appeared somewhere new at
+// `appeared_us` (the samples' time base): from the exposure of the first frame exposed at
+// or after it (the frame that shows it), until the first saccade was commanded (handled),
+// and until the first frame exposed with both eyes' images of the target within `on_px`
+// of their centres. NaN where it did not happen (no frame showed it, no saccade, never on).
+struct SaccadeLatency {
+  double commanded_ms = 0;
+  double on_target_ms = 0;
+};
+SaccadeLatency saccade_latency_of(const std::vector<RetinalSample>& samples, double appeared_us, const Intrinsics& left,
+                                  const Intrinsics& right, double on_px = 2.0);
 
 }  // namespace headkit::vision

@@ -17,6 +17,8 @@
 #include <functional>
 #include <memory>
 
+#include "headkit/device/gaze_hold.hpp"  // SwayMotion
+#include "headkit/gaze_jacobian.hpp"     // FlangeTwist
 #include "headkit/head_geometry.hpp"
 #include "headkit/vision/camera_source.hpp"
 #include "headkit/vision/host_clock.hpp"
@@ -62,6 +64,13 @@ std::optional<HeadAngles> wait_for_head_state(const HeadAnglesAt& head_at, doubl
 HeadAnglesAt head_angles_from(const device::HeadTrack& track);  // the track must outlive it
 HeadStateCanArrive head_state_can_arrive(const device::HeadTrack& track);
 FlangeAt fixed_flange(const Pose<Lab, Flange>& flange);
+// FLANGE along a sway (gaze_hold.hpp) that starts at `start_host_us`, at its starting
+// pose before then.
+FlangeAt swaying_flange(const device::SwayMotion& sway, double start_host_us);
+// FLANGE's twist at an instant (origin velocity and angular velocity, in LAB), by the
+// difference over the `span_s` before it: any FlangeAt has one, an arm's track as well as a
+// motion known in closed form. Over 5 ms a 1 Hz sway's rates come out within 0.1%.
+FlangeTwist flange_twist_of(const FlangeAt& flange, double host_us, double span_s = 0.005);
 
 class SimulatedCameras : public CameraSource {
  public:
