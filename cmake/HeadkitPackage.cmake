@@ -1,9 +1,16 @@
 # SPDX-License-Identifier: MIT
-# Installs headkitConfig.cmake (find_package(headkit) -> headkit::host) and headkit.pc.
+# Installs headkitConfig.cmake (find_package(headkit) -> headkit::host, and headkit::vision
+# as the component `vision`) and headkit.pc.
 include(CMakePackageConfigHelpers)
 include(GNUInstallDirs)
 
-install(TARGETS headkit_host headkit_shared headkit_protocol EXPORT headkitTargets
+# headkit::vision (the cameras and the visual loop) where it was built: find_package(headkit
+# COMPONENTS vision). Its OpenCV libraries go in as the absolute paths this build found.
+set(HEADKIT_EXPORTED headkit_host headkit_shared headkit_protocol)
+if(TARGET headkit_vision)
+  list(APPEND HEADKIT_EXPORTED headkit_vision headkit_opencv_vision)
+endif()
+install(TARGETS ${HEADKIT_EXPORTED} EXPORT headkitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -36,6 +36,8 @@ TEST(CliWatch, ThePredictorFollowsTheBallAndTheRecordingAndFramesAreWrittenWhole
   EXPECT_EQ(j["lost_frames"].get<int>(), 0);
   EXPECT_LT(j["retinal_px"]["rms"].get<double>(), 5.0);
   EXPECT_NEAR(j["vergence_depth_mm"].get<double>(), 1500, 150);
+  EXPECT_LT(j["vergence"]["rms_deg"].get<double>(), 0.3);
+  EXPECT_NEAR(j["vergence"]["axes_meet_at_mm"].get<double>(), j["vergence"]["ball_at_mm"].get<double>(), 100);
   EXPECT_TRUE(fs::exists(video));
   EXPECT_FALSE(fs::exists(video + ".partial.avi"));
   EXPECT_GT(fs::file_size(video), 10000U);
@@ -86,6 +88,7 @@ TEST(CliWatch, OptionsOutOfRangeAreOneLineErrorsNamingThem) {
   cli_test::expect_one_line_error(run("--sim watch --speed 60 --seconds 3"), "reach");
   cli_test::expect_one_line_error(run("--sim watch --record /tmp/x.mp4"), ".avi");
   cli_test::expect_one_line_error(run("--sim watch --jump 90"), "--jump");
+  cli_test::expect_one_line_error(run("--sim watch --speed 40 --seconds 3"), "soft limits");
   cli_test::expect_one_line_error(run("--sim watch --sway -1"), "--sway");
 }
 

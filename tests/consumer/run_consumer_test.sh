@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# usage: run_consumer_test.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR CXX [CXXFLAGS [EXAMPLE_SOURCE [CLI]]]
+# usage: run_consumer_test.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR CXX [CXXFLAGS [EXAMPLE_SOURCE [CLI [TRACKING_SOURCE]]]]
 # CONSUMER_SOURCE/device.cpp is built through pkg-config and run against the installed
 # headkit-sim; EXAMPLE_SOURCE (tools/examples/vision_program) is built with find_package
 # and run against it too. CLI: ON (the default) when the build has the headkit CLI, whose
 # install is then checked too; OFF for a build without it (HEADKIT_BUILD_CLI, the asan preset).
+# TRACKING_SOURCE (tools/examples/tracking, given where headkit::vision is built) is built
+# with find_package(headkit COMPONENTS vision) and run against the installed headkit-sim
+# on its simulated cameras.
 set -euo pipefail
-build=$1 src=$2 work=$3 cxx=$4 flags=${5:-} example=${6:-} cli=${7:-ON}
+build=$1 src=$2 work=$3 cxx=$4 flags=${5:-} example=${6:-} cli=${7:-ON} tracking=${8:-}
 rm -rf "$work" && mkdir -p "$work"
 prefix="$work/prefix"
 sim=""
@@ -60,13 +63,20 @@ start_sim device
 "$work/device-pc" "$port"
 stop_sim
 
-# 4. The example vision program, against the installed simulator.
-if [[ -n "$example" ]]; then
-  cmake -S "$example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" \
-    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >"$work/example-configure.log"
-  cmake --build "$work/example-build" >"$work/example-build.log"
-  start_sim example
-  "$work/example-build/vision_program" "$port"
+# run_example NAME SOURCE [ARGS...]: an example built out of tree with find_package(headkit)
+# and run against a fresh installed simulator (its pty first, then ARGS).
+run_example() {
+  local name=$1 source=$2
+  shift 2
+  cmake -S "$source" -B "$work/$name-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$cxx" \
+    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >"$work/$name-configure.log"
+  cmake --build "$work/$name-build" >"$work/$name-build.log"
+  start_sim "$name"
+  "$work/$name-build/$name" "$port" "$@"
   stop_sim
-fi
+}
+
+# 4. The example vision program; 5. the tracking example (headkit::vision).
+if [[ -n "$example" ]]; then run_example vision_program "$example"; fi
+if [[ -n "$tracking" ]]; then run_example tracking "$tracking"; fi
 echo "consumer test passed"

@@ -14,7 +14,6 @@
 
 #include "headkit/aiming.hpp"
 #include "headkit/angles.hpp"
-#include "headkit/stereo.hpp"
 #include "headkit/vision/gaze_loop.hpp"
 #include "virtual_head.hpp"
 
@@ -121,37 +120,12 @@ Outcome run(const Scenario& sc) {
     if (s.exposure_host_us < 0.3e6) early.push_back(s);
   }
   out.early_rms_px = figures_of(early, stage.camera, stage.camera, 0).rms_px;
-  double sum2 = 0;
-  std::vector<double> met_depths, ball_depths;
-  for (const RetinalSample& s : result.samples) {
-    if (s.exposure_host_us < 1e6 * loop.settle_s) continue;
-    const double t = s.exposure_host_us + result.start_host_us;
-    const auto h = head.track().at(t);
-    if (!h) continue;
-    const Point<Flange> ball = flange(t).inverse() * cameras.ball_at(0, t);
-    const HeadAngles want = fixate(stage.geometry, ball);
-    const double e = (h->az_left_rad - h->az_right_rad) - (want.az_left_rad - want.az_right_rad);
-    sum2 += e * e;
-    const StereoRig rig(stage.geometry, *h, stage.camera, stage.camera);
-    const Pixel centre(stage.camera.centre_x_px, stage.camera.centre_y_px);
-    const StereoPoint met = rig.triangulate(StereoMethod::midpoint, centre, centre);
-    const auto mid_in_flange = [&](const HeadAngles& a) -> Eigen::Vector3d {
-      return (cam_pos<Eye::left>(stage.geometry, a).origin().vector() +
-              cam_pos<Eye::right>(stage.geometry, a).origin().vector()) /
-             2;
-    };
-    if (met.ok()) met_depths.push_back((met.point.vector() - mid_in_flange(*h)).norm());
-    ball_depths.push_back((ball.vector() - mid_in_flange(*h)).norm());
-  }
-  const auto median = [](std::vector<double> v) {
-    if (v.empty()) return std::nan("");
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  out.vergence_rms_deg = ball_depths.empty() ? std::nan("")
-                                             : rad_to_deg(std::sqrt(sum2 / static_cast<double>(ball_depths.size())));
-  out.depth_from_vergence_mm = median(met_depths);
-  out.ball_depth_mm = median(ball_depths);
+  const VergenceFigures vergence = vergence_of(
+      result.samples, stage.geometry, stage.camera, stage.camera,
+      [&](double sample_us) { return cameras.ball_at(0, sample_us + result.start_host_us); }, loop.settle_s);
+  out.vergence_rms_deg = vergence.rms_deg;
+  out.depth_from_vergence_mm = vergence.axes_meet_at_mm;
+  out.ball_depth_mm = vergence.target_at_mm;
   if (sc.jump_deg != 0) {
     const SaccadeLatency l = saccade_latency_of(result.samples,
                                                 1e6 * sc.jump_at_s + cameras.start_host_us() - result.start_host_us,
@@ -290,6 +264,39 @@ TEST(GazeLoop, SaccadeLatencyCountsFromTheFrameThatShowsTheTarget) {
   const SaccadeLatency none = saccade_latency_of(samples, 25e3, camera, camera);
   EXPECT_TRUE(std::isnan(none.commanded_ms));
   EXPECT_TRUE(std::isnan(none.on_target_ms));
+}
+
+// vergence_of on made-up samples: eyes that fixate the target exactly have no vergence
+// error and their axes meet at its distance; eyes converged 0.5 deg too far inward meet
+// nearer, by about what the geometry says.
+TEST(GazeLoop, VergenceFiguresComeFromTheHeadsAnglesAgainstTheTarget) {
+  const Stage stage;
+  const Intrinsics camera;
+  for (double depth_mm : {600.0, 1500.0, 4000.0}) {
+    const Point<Lab> target = stage.eyes_mid + stage.ahead * depth_mm;
+    const HeadAngles exact = fixate(stage.geometry, Point<Flange>(target.vector()));
+    std::vector<RetinalSample> samples(5);
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      samples[k].exposure_host_us = 1e6 + 1e4 * static_cast<double>(k);
+      samples[k].head_at_exposure = exact;
+    }
+    const auto at = [&](double) { return target; };
+    const VergenceFigures f = vergence_of(samples, stage.geometry, camera, camera, at, 0.5);
+    EXPECT_EQ(f.samples, 5);
+    EXPECT_NEAR(f.rms_deg, 0, 1e-9);
+    EXPECT_NEAR(f.axes_meet_at_mm, f.target_at_mm, 1e-3 * depth_mm);
+    EXPECT_NEAR(f.target_at_mm, depth_mm, 0.01 * depth_mm) << "from the eyes' midpoint as the angles put it";
+    // Converged 0.5 deg further: the axes meet nearer than the target.
+    HeadAngles crossed = exact;
+    crossed.az_left_rad += deg_to_rad(0.25) * (exact.az_left_rad > exact.az_right_rad ? 1 : -1);
+    crossed.az_right_rad -= deg_to_rad(0.25) * (exact.az_left_rad > exact.az_right_rad ? 1 : -1);
+    for (RetinalSample& s : samples) s.head_at_exposure = crossed;
+    const VergenceFigures g = vergence_of(samples, stage.geometry, camera, camera, at, 0.5);
+    EXPECT_NEAR(g.rms_deg, 0.5, 1e-9);
+    EXPECT_NE(g.axes_meet_at_mm, g.target_at_mm);
+    // The settle time leaves samples out.
+    EXPECT_EQ(vergence_of(samples, stage.geometry, camera, camera, at, 1.02).samples, 3);
+  }
 }
 
 }  // namespace

@@ -86,6 +86,15 @@ void warn_unless_geometry_agrees(const Context& ctx, device::HeadClient& head) {
                    "sends the host's\n";
 }
 
+Context with_default_head(const Context& ctx) {
+  Context on = ctx;
+  if (!on.device()) {
+    on.qemu = DeviceProcess::available(DeviceProcess::Kind::qemu);
+    on.sim = !on.qemu;
+  }
+  return on;
+}
+
 std::string connected_head_description(const Context& ctx) {
   const auto& device = started_device();
   return device ? device->description() : "the head on " + ctx.port;

@@ -30,6 +30,10 @@ std::unique_ptr<device::HeadClient> connect_head(const Context& ctx, uint16_t te
 // goes on. Nothing for a head of another schema, which refuses the question (every
 // command says so).
 void warn_unless_geometry_agrees(const Context& ctx, device::HeadClient& head);
+// The context itself when it names a head; else the embedded default for the commands
+// that run a whole job (session, orbit, watch): the QEMU head where QEMU runs, else
+// headkit-sim.
+Context with_default_head(const Context& ctx);
 // What connect_head() talks to, in words (the simulator started, or the port).
 std::string connected_head_description(const Context& ctx);
 // The commands that move the head switch a disabled one on first.

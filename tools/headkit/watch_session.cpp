@@ -9,10 +9,12 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
+#include "default_limits.hpp"  // the axes' names
 #include "headkit/aiming.hpp"
 #include "headkit/angles.hpp"
 #include "headkit/error.hpp"
 #include "headkit/vision/simulated_cameras.hpp"
+#include "output.hpp"
 #include "vision_session.hpp"
 
 namespace headkit::cli {
@@ -36,6 +38,11 @@ void validate(const WatchOptions& o) {
 
 namespace {
 
+// The nearest pixel to (x, y), shifted right by x_offset (the right view's place).
+cv::Point nearest(double x_px, double y_px, int x_offset) {
+  return {static_cast<int>(std::lround(x_px)) + x_offset, static_cast<int>(std::lround(y_px))};
+}
+
 // Both views side by side in colour: the detection circled in green, each centre crossed in red.
 cv::Mat annotated(const vision::StereoFrame& pair, const vision::RetinalSample& s, const Intrinsics& camera) {
   cv::Mat both, colour;
@@ -43,14 +50,10 @@ cv::Mat annotated(const vision::StereoFrame& pair, const vision::RetinalSample& 
   cv::cvtColor(both, colour, cv::COLOR_GRAY2BGR);
   const int width = pair.left.image.cols;
   for (int eye = 0; eye < 2; ++eye) {
-    const cv::Point centre(static_cast<int>(camera.centre_x_px + 0.5) + eye * width,
-                           static_cast<int>(camera.centre_y_px + 0.5));
-    cv::drawMarker(colour, centre, cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 14, 1);
+    cv::drawMarker(colour, nearest(camera.centre_x_px, camera.centre_y_px, eye * width), cv::Scalar(0, 0, 255),
+                   cv::MARKER_CROSS, 14, 1);
     const std::optional<Pixel>& seen = eye == 0 ? s.left_px : s.right_px;
-    if (seen) {
-      cv::circle(colour, cv::Point(static_cast<int>(seen->x() + 0.5) + eye * width, static_cast<int>(seen->y() + 0.5)),
-                 10, cv::Scalar(0, 200, 0), 1);
-    }
+    if (seen) cv::circle(colour, nearest(seen->x(), seen->y(), eye * width), 10, cv::Scalar(0, 200, 0), 1);
   }
   return colour;
 }
@@ -85,6 +88,19 @@ WatchReport run_watch(device::HeadClient& head, const HeadGeometry& geometry, co
   sway.axis = (up + 0.5 * side).normalized();
   sway.peak_rate_rad_s = deg_to_rad(o.sway_deg_s);
   sway.frequency_hz = 0.5;
+  // The ball's whole path within the head's soft limits (a sweep's ends, a jump's both places).
+  for (double t_s : {0.0, o.seconds}) {
+    const device::AxisAngles_deg at = device::degrees_of(fixate(geometry, sway.at(0).pose.inverse() * path(t_s)));
+    for (int axis = 0; axis < 3; ++axis) {
+      if (at[axis] < head.min_deg(axis) || at[axis] > head.max_deg(axis)) {
+        std::ostringstream why;
+        why << "the ball's path needs " << kDefaultSoftLimits_deg[axis].axis << " at " << fixed(at[axis], 1)
+            << " deg, beyond the head's soft limits [" << fixed(head.min_deg(axis), 1) << ", "
+            << fixed(head.max_deg(axis), 1) << "] deg: a smaller --speed x --seconds, or --jump";
+        throw InvalidArgument(why.str());
+      }
+    }
+  }
   head.move_to(device::degrees_of(fixate(geometry, sway.at(0).pose.inverse() * path(0))));
   head.wait_settled(0.02);
 
@@ -143,6 +159,9 @@ WatchReport run_watch(device::HeadClient& head, const HeadGeometry& geometry, co
   try {
     const vision::GazeLoopRun run = vision::run_gaze_loop(cameras, *commander, controller, loop);
     report.figures = run.figures;
+    report.vergence = vision::vergence_of(
+        run.samples, geometry, camera, camera,
+        [&](double sample_us) { return cameras.ball_at(0, sample_us + run.start_host_us); }, loop.settle_s);
     if (o.jump_deg != 0) {
       report.saccade = vision::saccade_latency_of(
           run.samples, cameras.start_host_us() + 1e6 * o.seconds / 2 - run.start_host_us, camera, camera);

@@ -36,7 +36,8 @@ struct WatchOptions {
 struct WatchReport {
   double homed_ms = 0;
   vision::GazeLoopFigures figures;
-  vision::SaccadeLatency saccade;  // after the jump (jump_deg != 0)
+  vision::SaccadeLatency saccade;    // after the jump (jump_deg != 0)
+  vision::VergenceFigures vergence;  // against the simulated ball
   uint64_t dropped = 0;
   int recorded_frames = 0;
   std::vector<std::string> frame_files;

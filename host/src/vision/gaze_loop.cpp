@@ -8,8 +8,11 @@
 #include <mutex>
 #include <thread>
 
+#include "headkit/aiming.hpp"
 #include "headkit/angles.hpp"
 #include "headkit/device/head_client.hpp"
+#include "headkit/error.hpp"
+#include "headkit/stereo.hpp"
 
 namespace headkit::vision {
 namespace {
@@ -115,6 +118,13 @@ class ClientCommander : public HeadCommander {
   std::thread resender_;  // last: starts once the rest is built
 };
 
+double median_of(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
 double rms(const std::vector<double>& v) {
   if (v.empty()) return 0;
   double sum = 0;
@@ -167,6 +177,8 @@ GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeContro
         else head.pursue(command->angles, command->rates, command->at_host_us);
       }
     }
+    sample.head_at_exposure = pair->left.head;
+    sample.flange_at_exposure = pair->left.flange.value_or(head.flange_now());
     if (options.on_frame) options.on_frame(*pair, sample);
     run.samples.push_back(sample);
   }
@@ -198,10 +210,42 @@ GazeLoopFigures figures_of(const std::vector<RetinalSample>& samples, const Intr
   const auto half = static_cast<std::ptrdiff_t>(errors.size() / 2);
   f.first_half_rms_px = rms(std::vector<double>(errors.begin(), errors.begin() + half));
   f.second_half_rms_px = rms(std::vector<double>(errors.begin() + half, errors.end()));
-  if (!depths.empty()) {
-    std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
-    f.median_depth_mm = depths[depths.size() / 2];
+  if (!depths.empty()) f.median_depth_mm = median_of(depths);
+  return f;
+}
+
+VergenceFigures vergence_of(const std::vector<RetinalSample>& samples, const HeadGeometry& geometry,
+                            const Intrinsics& left, const Intrinsics& right,
+                            const std::function<Point<Lab>(double sample_us)>& target_at, double settle_s) {
+  VergenceFigures f;
+  double sum2 = 0;
+  std::vector<double> met_mm, target_mm;
+  const Pixel left_centre(left.centre_x_px, left.centre_y_px), right_centre(right.centre_x_px, right.centre_y_px);
+  for (const RetinalSample& s : samples) {
+    if (s.exposure_host_us < 1e6 * settle_s || !s.head_at_exposure) continue;
+    const HeadAngles& head = *s.head_at_exposure;
+    const Point<Flange> target = s.flange_at_exposure.inverse() * target_at(s.exposure_host_us);
+    const Eigen::Vector3d eyes_mid = (cam_pos<Eye::left>(geometry, head).origin().vector() +
+                                      cam_pos<Eye::right>(geometry, head).origin().vector()) /
+                                     2;
+    try {
+      const HeadAngles wanted = fixate(geometry, target);
+      const double e = (head.az_left_rad - head.az_right_rad) - (wanted.az_left_rad - wanted.az_right_rad);
+      sum2 += e * e;
+      ++f.samples;
+      target_mm.push_back((target.vector() - eyes_mid).norm());
+      StereoOptions o;
+      o.covariance = false;
+      const StereoPoint met = StereoRig(geometry, head, left, right)
+                                  .triangulate(StereoMethod::midpoint, left_centre, right_centre, o);
+      if (met.ok()) met_mm.push_back((met.point.vector() - eyes_mid).norm());
+    } catch (const Error&) {
+      // A target the head cannot fixate (behind it): no vergence to compare.
+    }
   }
+  f.rms_deg = f.samples > 0 ? rad_to_deg(std::sqrt(sum2 / f.samples)) : std::nan("");
+  f.axes_meet_at_mm = median_of(met_mm);
+  f.target_at_mm = median_of(target_mm);
   return f;
 }
 

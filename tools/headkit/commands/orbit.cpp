@@ -7,7 +7,6 @@
 
 #include "arm_link.hpp"
 #include "commands/commands.hpp"
-#include "device_process.hpp"
 #include "head_link.hpp"
 #include "headkit/error.hpp"
 #include "host_geometry.hpp"
@@ -94,11 +93,7 @@ void add_orbit_command(CLI::App& app, Context& ctx) {
     r.options = *options;
     r.options.left_camera = host_camera(ctx, Eye::left);
     r.options.right_camera = host_camera(ctx, Eye::right);
-    Context on = ctx;
-    if (!on.device()) {
-      on.qemu = DeviceProcess::available(DeviceProcess::Kind::qemu);
-      on.sim = !on.qemu;
-    }
+    const Context on = with_default_head(ctx);
     auto head = connect_head(on, kOrbitTelemetryHz);
     r.device = connected_head_description(on);
     auto arm = connect_arm(ctx);

@@ -7,7 +7,6 @@
 
 #include "arm_link.hpp"
 #include "commands/commands.hpp"
-#include "device_process.hpp"
 #include "head_link.hpp"
 #include "host_geometry.hpp"
 #include "vision_session.hpp"
@@ -29,12 +28,7 @@ struct SessionResult {
 SessionResult run(const Context& ctx, VisionSessionOptions options) {
   options.left_camera = host_camera(ctx, Eye::left);  // a file it cannot take: said before connecting
   options.right_camera = host_camera(ctx, Eye::right);
-  Context on = ctx;
-  if (!on.device()) {
-    // No head named: the embedded default.
-    on.qemu = DeviceProcess::available(DeviceProcess::Kind::qemu);
-    on.sim = !on.qemu;
-  }
+  const Context on = with_default_head(ctx);
   auto head = connect_head(on, kSessionTelemetryHz);
   const std::string device = connected_head_description(on);
   std::unique_ptr<arm::ValArm> arm;

@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "commands/commands.hpp"
-#include "device_process.hpp"
 #include "head_link.hpp"
 #include "headkit/robot_state.hpp"
 #include "watch_session.hpp"
@@ -22,6 +21,9 @@ struct WatchResult {
   WatchOptions options;
   WatchReport report;
 };
+
+// NaN (it did not happen, or nothing to measure it on) as null.
+Json nan_as_null(double v) { return std::isnan(v) ? Json(nullptr) : Json(v); }
 
 Json to_json(const WatchResult& r) {
   const vision::GazeLoopFigures& f = r.report.figures;
@@ -40,15 +42,17 @@ Json to_json(const WatchResult& r) {
               {"first_half_rms", f.first_half_rms_px},
               {"second_half_rms", f.second_half_rms_px}}},
             {"vergence_depth_mm", f.median_depth_mm},
+            {"vergence",
+             {{"rms_deg", nan_as_null(r.report.vergence.rms_deg)},
+              {"axes_meet_at_mm", nan_as_null(r.report.vergence.axes_meet_at_mm)},
+              {"ball_at_mm", nan_as_null(r.report.vergence.target_at_mm)}}},
             {"jump_deg", r.options.jump_deg},
             {"sway_deg_s", r.options.sway_deg_s},
             {"vestibular", r.options.vestibular},
             {"dropped_frames", r.report.dropped}};
   if (r.options.jump_deg != 0) {
-    // NaN (it did not happen) as null.
-    const auto ms = [](double v) { return std::isnan(v) ? Json(nullptr) : Json(v); };
-    j["saccade_latency_ms"] = {{"commanded", ms(r.report.saccade.commanded_ms)},
-                               {"on_target", ms(r.report.saccade.on_target_ms)}};
+    j["saccade_latency_ms"] = {{"commanded", nan_as_null(r.report.saccade.commanded_ms)},
+                               {"on_target", nan_as_null(r.report.saccade.on_target_ms)}};
   }
   if (!r.options.record_path.empty())
     j["record"] = {{"file", r.options.record_path}, {"frames", r.report.recorded_frames}};
@@ -73,7 +77,10 @@ std::string to_text(const WatchResult& r) {
   s << "retinal error over " << f.frames << " frames: RMS " << fixed(f.rms_px, 2) << " px, worst "
     << fixed(f.worst_px, 2) << " px (first half " << fixed(f.first_half_rms_px, 2) << ", second "
     << fixed(f.second_half_rms_px, 2) << "); target lost in " << f.lost_frames << " frames; " << f.saccades
-    << " saccades; vergence at " << fixed(f.median_depth_mm, 0) << " mm; " << r.report.dropped << " frames dropped\n";
+    << " saccades; " << r.report.dropped << " frames dropped\n";
+  const vision::VergenceFigures& vergence = r.report.vergence;
+  s << "vergence: " << fixed(vergence.rms_deg, 3) << " deg RMS from the ball's; the eyes' axes meet at "
+    << fixed(vergence.axes_meet_at_mm, 0) << " mm, the ball at " << fixed(vergence.target_at_mm, 0) << " mm (median)\n";
   if (r.options.jump_deg != 0) {
     const auto ms = [](double v) { return std::isnan(v) ? std::string("never") : fixed(v, 0) + " ms"; };
     s << "saccade after the frame that showed the jump: commanded " << ms(r.report.saccade.commanded_ms)
@@ -113,11 +120,7 @@ void add_watch_command(CLI::App& app, Context& ctx) {
     r.options.predictor = !*no_predictor;
     r.options.vestibular = !*no_vestibular;
     validate(r.options);
-    Context on = ctx;
-    if (!on.device()) {
-      on.qemu = DeviceProcess::available(DeviceProcess::Kind::qemu);
-      on.sim = !on.qemu;
-    }
+    const Context on = with_default_head(ctx);
     auto head = connect_head(on, kWatchTelemetryHz);
     r.device = connected_head_description(on);
     const RobotConfig robot;

@@ -64,7 +64,9 @@ struct RetinalSample {
   std::optional<Pixel> left_px, right_px;  // the target's image, where detected
   bool commanded = false;                  // a command followed this pair
   GazeCommand::Kind kind = GazeCommand::Kind::pursuit;
-  double depth_mm = 0;  // the command's vergence depth
+  double depth_mm = 0;                         // the command's vergence depth
+  std::optional<HeadAngles> head_at_exposure;  // where the source knew it
+  Pose<Lab, Flange> flange_at_exposure;
 };
 
 struct GazeLoopFigures {
@@ -93,6 +95,22 @@ GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeContro
 // The figures of a recorded run (what run_gaze_loop returns), for `settle_s`.
 GazeLoopFigures figures_of(const std::vector<RetinalSample>& samples, const Intrinsics& left, const Intrinsics& right,
                            double settle_s);
+
+// Vergence in a recorded run against the truth (a simulation's: where the target really
+// was at each sample's exposure, `target_at(sample's exposure_host_us)`), over the samples
+// after settle_s that carry the head's angles: the RMS of the eyes' azimuth difference
+// against the one that fixates the target, and the median distance from the eyes'
+// midpoint at which the two optical axes actually meet (the principal points
+// triangulated), against the target's own: the depth vergence implies.
+struct VergenceFigures {
+  int samples = 0;
+  double rms_deg = 0;
+  double axes_meet_at_mm = 0;  // median
+  double target_at_mm = 0;     // median
+};
+VergenceFigures vergence_of(const std::vector<RetinalSample>& samples, const HeadGeometry& geometry,
+                            const Intrinsics& left, const Intrinsics& right,
+                            const std::function<Point<Lab>(double sample_us)>& target_at, double settle_s);
 
 // A saccade's latency in a recorded run, for a target that appeared somewhere new at
 // `appeared_us` (the samples' time base): from the exposure of the first frame exposed at
