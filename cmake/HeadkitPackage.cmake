@@ -9,6 +9,7 @@ include(GNUInstallDirs)
 set(HEADKIT_EXPORTED headkit_host headkit_shared headkit_protocol)
 if(TARGET headkit_vision)
   list(APPEND HEADKIT_EXPORTED headkit_vision headkit_opencv_vision)
+  set_target_properties(headkit_opencv_vision PROPERTIES EXPORT_NAME opencv_vision)  # headkit::opencv_vision
 endif()
 install(TARGETS ${HEADKIT_EXPORTED} EXPORT headkitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

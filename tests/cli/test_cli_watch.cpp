@@ -58,7 +58,9 @@ TEST(CliWatch, WithoutThePredictorA100msDelayLosesTheBall) {
 }
 
 TEST(CliWatch, AJumpIsSaccadedToAVisualDelayAfterTheFrameThatShowsIt) {
-  const CliRun r = run("--sim --json watch --jump 15 --seconds 3");
+  // 6.5 s at the default --speed: the sweep rule (speed x seconds <= 120) once refused it,
+  // though a jump does not sweep.
+  const CliRun r = run("--sim --json watch --jump 15 --seconds 6.5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = r.json();
   EXPECT_EQ(j["saccades"].get<int>(), 1);
@@ -89,6 +91,9 @@ TEST(CliWatch, OptionsOutOfRangeAreOneLineErrorsNamingThem) {
   cli_test::expect_one_line_error(run("--sim watch --record /tmp/x.mp4"), ".avi");
   cli_test::expect_one_line_error(run("--sim watch --jump 90"), "--jump");
   cli_test::expect_one_line_error(run("--sim watch --speed 40 --seconds 3"), "soft limits");
+  // A jump within the limits from where FLANGE starts and ends, that the sway carries past
+  // them mid-run (once checked only at the path's ends with FLANGE as it starts).
+  cli_test::expect_one_line_error(run("--sim watch --speed 0 --jump -30 --seconds 2 --sway 60"), "1.00 s in");
   cli_test::expect_one_line_error(run("--sim watch --sway -1"), "--sway");
 }
 

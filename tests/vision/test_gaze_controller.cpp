@@ -106,6 +106,49 @@ TEST(GazeController, AnOutlierIsLeftOutAndATargetThatJumpedIsTakenUpAgain) {
   EXPECT_EQ(last->kind, GazeCommand::Kind::saccade);
 }
 
+// Two ways a left-out outlier could still steer, each of which did before it was mended:
+// a wrong stereo match's depth became the depth one-eye sightings are placed at (two of
+// those then agreed and took the tracker somewhere wrong), and the same outlier frame
+// delivered twice counted as two outliers that agree (a re-acquisition and a saccade).
+TEST(GazeController, AnOutliersDepthAndARepeatOfItSteerNothing) {
+  const Stage stage;
+  const auto lab_of = [](const GazeCommand& c) { return c.target_lab.vector(); };
+  {
+    GazeController controller(stage.geometry, stage.camera, stage.camera);
+    const auto feed = [&](const TargetSighting& s, int k) {
+      return controller.on_sighting(s, k * kFrame_us + 50e3, stage.head, Pose<Lab, Flange>(), FlangeTwist{});
+    };
+    for (int k = 0; k < 20; ++k) ASSERT_TRUE(feed(stage.sighting_of(stage.start, k * kFrame_us), k));
+    // A wrong match 2 m further out along the left eye's line of sight.
+    const Eigen::Vector3d left_eye = cam_pos<Eye::left>(stage.geometry, stage.head).origin().vector();
+    const Eigen::Vector3d far = left_eye +
+                                (stage.start - left_eye).normalized() * ((stage.start - left_eye).norm() + 2000);
+    ASSERT_TRUE(feed(stage.sighting_of(far, 20 * kFrame_us), 20));
+    // Then the right eye loses the ball: the left eye's sightings, placed at the depth.
+    for (int k = 21; k < 25; ++k) {
+      TargetSighting one_eye = stage.sighting_of(stage.start, k * kFrame_us);
+      one_eye.right_px.reset();
+      const auto c = feed(one_eye, k);
+      ASSERT_TRUE(c);
+      EXPECT_LT((lab_of(*c) - stage.start).norm(), 5.0) << "frame " << k << ": placed at the outlier's depth";
+    }
+  }
+  {
+    GazeController controller(stage.geometry, stage.camera, stage.camera);
+    const auto feed = [&](const TargetSighting& s, double now_us) {
+      return controller.on_sighting(s, now_us, stage.head, Pose<Lab, Flange>(), FlangeTwist{});
+    };
+    for (int k = 0; k < 20; ++k) ASSERT_TRUE(feed(stage.sighting_of(stage.start, k * kFrame_us), k * kFrame_us + 50e3));
+    const TargetSighting wrong = stage.sighting_of(stage.start + stage.side * 600, 20 * kFrame_us);
+    for (double now_us : {20 * kFrame_us + 50e3, 20 * kFrame_us + 60e3, 21 * kFrame_us + 50e3}) {
+      const auto c = feed(wrong, now_us);  // the one frame, again and again
+      ASSERT_TRUE(c);
+      EXPECT_EQ(c->kind, GazeCommand::Kind::pursuit);
+      EXPECT_LT((lab_of(*c) - stage.start).norm(), 1.0);
+    }
+  }
+}
+
 TEST(GazeController, RatesAreCappedAndNothingNotFiniteComesOut) {
   const Stage stage;
   GazeControllerOptions o;
@@ -164,32 +207,42 @@ TEST(GazeController, TheVestibularFeedForwardTurnsTheEyesAgainstFlangesOwnMotion
                                         test::uniform(rng, -300, 300));
     twist.angular_rad_s = Eigen::Vector3d(test::uniform(rng, -1, 1), test::uniform(rng, -1, 1),
                                           test::uniform(rng, -1, 1));
-    // FLANGE in LAB along the constant twist, at identity at t = 0 (the frame's exposure).
-    const auto flange_at = [&](double t_s) {
+    // FLANGE in LAB along the constant twist from a random pose at t = 0 (the frame's
+    // exposure): turning about its origin at the LAB angular velocity, so R(t) =
+    // exp(w t) R0. From the identity a FLANGE-frame convention would pass as well.
+    const Eigen::Matrix3d r0 =
+        Eigen::AngleAxisd(test::uniform(rng, 0.3, 1.2),
+                          Eigen::Vector3d(test::uniform(rng, -1, 1), test::uniform(rng, -1, 1), 1).normalized())
+            .toRotationMatrix();
+    const Eigen::Vector3d o0(test::uniform(rng, -200, 200), test::uniform(rng, -200, 200),
+                             test::uniform(rng, -200, 200));
+    const auto flange_at = [&, r0, o0](double t_s) {
       const Eigen::Vector3d turn = twist.angular_rad_s * t_s;
       const Eigen::Matrix3d r = turn.norm() > 0 ? Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix()
                                                 : Eigen::Matrix3d::Identity();
-      return Pose<Lab, Flange>(RigidTransform(r, twist.linear_mm_s * t_s));
+      return Pose<Lab, Flange>(RigidTransform(r * r0, o0 + twist.linear_mm_s * t_s));
     };
+    // The target ahead of the eyes as FLANGE is at t = 0.
+    const Point<Lab> target = flange_at(0) * Point<Flange>(stage.start);
     for (bool vestibular : {true, false}) {
       GazeControllerOptions o;
       o.vestibular = vestibular;
       GazeController controller(stage.geometry, stage.camera, stage.camera, o);
-      TargetSighting s = stage.sighting_of(stage.start, 0);
+      TargetSighting s = stage.sighting_of(stage.start, 0);  // the FLANGE-frame point: as seen at t = 0
       s.flange_at_exposure = flange_at(0);
       const double now_s = 0.05;
       const auto command = controller.on_sighting(s, now_s * 1e6, stage.head, flange_at(now_s), twist);
       ASSERT_TRUE(command);
-      EXPECT_LT((command->target_lab.vector() - stage.start).norm(), 1e-6) << "a still target";
+      EXPECT_LT((command->target_lab - target).norm(), 1e-6) << "a still target";
       const double then_s = now_s + o.lead_s;
       const Pose<Lab, Flange> flange_then = vestibular ? flange_at(then_s) : flange_at(now_s);
-      const HeadAngles want = fixate(stage.geometry, flange_then.inverse() * Point<Lab>(stage.start));
+      const HeadAngles want = fixate(stage.geometry, flange_then.inverse() * target);
       EXPECT_NEAR(command->angles.alt_rad, want.alt_rad, 1e-6);
       EXPECT_NEAR(command->angles.az_left_rad, want.az_left_rad, 1e-6);
       EXPECT_NEAR(command->angles.az_right_rad, want.az_right_rad, 1e-6);
       const double h = 1e-4;
-      const HeadAngles a = fixate(stage.geometry, flange_at(then_s - h).inverse() * Point<Lab>(stage.start));
-      const HeadAngles b = fixate(stage.geometry, flange_at(then_s + h).inverse() * Point<Lab>(stage.start));
+      const HeadAngles a = fixate(stage.geometry, flange_at(then_s - h).inverse() * target);
+      const HeadAngles b = fixate(stage.geometry, flange_at(then_s + h).inverse() * target);
       const double tolerance = 1e-4 + 1e-3 * twist.angular_rad_s.norm();
       EXPECT_NEAR(command->rates.alt_rad_s, vestibular ? (b.alt_rad - a.alt_rad) / (2 * h) : 0, tolerance);
       EXPECT_NEAR(command->rates.az_left_rad_s, vestibular ? (b.az_left_rad - a.az_left_rad) / (2 * h) : 0, tolerance);

@@ -293,7 +293,7 @@ TEST(GazeLoop, VergenceFiguresComeFromTheHeadsAnglesAgainstTheTarget) {
     for (RetinalSample& s : samples) s.head_at_exposure = crossed;
     const VergenceFigures g = vergence_of(samples, stage.geometry, camera, camera, at, 0.5);
     EXPECT_NEAR(g.rms_deg, 0.5, 1e-9);
-    EXPECT_NE(g.axes_meet_at_mm, g.target_at_mm);
+    EXPECT_LT(g.axes_meet_at_mm, g.target_at_mm - 0.01 * depth_mm);
     // The settle time leaves samples out.
     EXPECT_EQ(vergence_of(samples, stage.geometry, camera, camera, at, 1.02).samples, 3);
   }

@@ -5,7 +5,10 @@
 // state it does not have.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "headkit/device/errors.hpp"
+#include "headkit/error.hpp"
 #include "headkit/vision/blob_detector.hpp"
 #include "headkit/vision/simulated_cameras.hpp"
 #include "vision_test_support.hpp"
@@ -132,6 +135,37 @@ TEST(SimulatedCameras, BadOptionsAreRefusedNamingTheValue) {
   o = {};
   o.noise_sigma = NAN;
   EXPECT_THROW(make(o), InvalidArgument);
+}
+
+// flange_twist_of against the closed-form twist SwayMotion gives (LAB: the origin's
+// velocity, the angular velocity about it), on random sways about random FLANGE poses:
+// within pi f span of the peak rates, the backward difference's own lag.
+TEST(SimulatedCameras, FlangesTwistByDifferenceIsTheSwaysOwnInLab) {
+  auto rng = test::make_rng(1806);
+  for (int trial = 0; trial < 30; ++trial) {
+    device::SwayMotion sway;
+    sway.centre = Pose<Lab, Flange>(test_support::random_pose(rng));
+    sway.direction = Eigen::Vector3d(test::uniform(rng, -1, 1), test::uniform(rng, -1, 1), test::uniform(rng, -1, 1));
+    sway.axis = Eigen::Vector3d(test::uniform(rng, -1, 1), test::uniform(rng, -1, 1), test::uniform(rng, -1, 1));
+    sway.peak_speed_mm_s = test::uniform(rng, 50, 600);
+    sway.peak_rate_rad_s = test::uniform(rng, 0.2, 2.0);
+    sway.frequency_hz = test::uniform(rng, 0.2, 2.0);
+    const double start_us = test::uniform(rng, 0, 1e6);
+    const FlangeAt flange = swaying_flange(sway, start_us);
+    const double span_s = 0.002;
+    const double lag = 3.141592653589793 * sway.frequency_hz * span_s;  // of the peak
+    for (int k = 0; k < 20; ++k) {
+      const double t_s = test::uniform(rng, 0.01, 3.0);
+      const FlangeTwist got = flange_twist_of(flange, start_us + 1e6 * t_s, span_s);
+      const FlangeTwist want = sway.at(t_s).twist;
+      EXPECT_LT((got.linear_mm_s - want.linear_mm_s).norm(), 1.05 * lag * sway.peak_speed_mm_s + 1e-6) << t_s;
+      EXPECT_LT((got.angular_rad_s - want.angular_rad_s).norm(), 1.05 * lag * sway.peak_rate_rad_s + 1e-9) << t_s;
+    }
+    // Before its start the sway stands at its starting pose, at rest.
+    const FlangeTwist before = flange_twist_of(flange, start_us - 1e5, span_s);
+    EXPECT_LT(before.linear_mm_s.norm() + before.angular_rad_s.norm(), 1e-9);
+  }
+  EXPECT_THROW(flange_twist_of(fixed_flange(Pose<Lab, Flange>()), 0, 0), InvalidArgument);
 }
 
 }  // namespace

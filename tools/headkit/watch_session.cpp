@@ -2,6 +2,7 @@
 #include "watch_session.hpp"
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -28,7 +29,8 @@ void validate(const WatchOptions& o) {
   else if (!(o.seconds > 0 && o.seconds <= 60)) why << "--seconds " << o.seconds << " is not in (0, 60]";
   else if (!(o.frame_hz >= 5 && o.frame_hz <= 120)) why << "--fps " << o.frame_hz << " is not in [5, 120]";
   else if (o.size_px < 64 || o.size_px > 1024) why << "--size " << o.size_px << " is not in [64, 1024] px";
-  else if (o.speed_deg_s * o.seconds > 120) why << "--speed x --seconds turns the ball past the head's reach (120 deg)";
+  else if (o.jump_deg == 0 && o.speed_deg_s * o.seconds > 120)
+    why << "--speed x --seconds turns the ball past the head's reach (120 deg)";
   else if (!(std::abs(o.jump_deg) <= 40)) why << "--jump " << o.jump_deg << " is not in [-40, 40] deg";
   else if (!(o.sway_deg_s >= 0 && o.sway_deg_s <= 60)) why << "--sway " << o.sway_deg_s << " is not in [0, 60] deg/s";
   else if (!o.record_path.empty() && fs::path(o.record_path).extension() != ".avi")
@@ -63,7 +65,6 @@ cv::Mat annotated(const vision::StereoFrame& pair, const vision::RetinalSample& 
 WatchReport run_watch(device::HeadClient& head, const HeadGeometry& geometry, const WatchOptions& o) {
   validate(o);
   WatchReport report;
-  report.homed_ms = enable_and_home(head);
   // The report's field of view at the asked size.
   Intrinsics camera;
   camera.focal_px *= o.size_px / 512.0;
@@ -88,19 +89,22 @@ WatchReport run_watch(device::HeadClient& head, const HeadGeometry& geometry, co
   sway.axis = (up + 0.5 * side).normalized();
   sway.peak_rate_rad_s = deg_to_rad(o.sway_deg_s);
   sway.frequency_hz = 0.5;
-  // The ball's whole path within the head's soft limits (a sweep's ends, a jump's both places).
-  for (double t_s : {0.0, o.seconds}) {
-    const device::AxisAngles_deg at = device::degrees_of(fixate(geometry, sway.at(0).pose.inverse() * path(t_s)));
+  // The eyes' whole course within the head's soft limits, before anything moves: the
+  // ball's path as FLANGE sways under it, every 1/100 of the run.
+  for (int k = 0; k <= 100; ++k) {
+    const double t_s = o.seconds * k / 100.0;
+    const device::AxisAngles_deg at = device::degrees_of(fixate(geometry, sway.at(t_s).pose.inverse() * path(t_s)));
     for (int axis = 0; axis < 3; ++axis) {
       if (at[axis] < head.min_deg(axis) || at[axis] > head.max_deg(axis)) {
         std::ostringstream why;
-        why << "the ball's path needs " << kDefaultSoftLimits_deg[axis].axis << " at " << fixed(at[axis], 1)
-            << " deg, beyond the head's soft limits [" << fixed(head.min_deg(axis), 1) << ", "
-            << fixed(head.max_deg(axis), 1) << "] deg: a smaller --speed x --seconds, or --jump";
+        why << "the ball's path needs " << kDefaultSoftLimits_deg[axis].axis << " at " << fixed(at[axis], 1) << " deg "
+            << fixed(t_s, 2) << " s in, beyond the head's soft limits [" << fixed(head.min_deg(axis), 1) << ", "
+            << fixed(head.max_deg(axis), 1) << "] deg: a smaller --speed x --seconds, --jump or --sway";
         throw InvalidArgument(why.str());
       }
     }
   }
+  report.homed_ms = enable_and_home(head);
   head.move_to(device::degrees_of(fixate(geometry, sway.at(0).pose.inverse() * path(0))));
   head.wait_settled(0.02);
 
@@ -125,57 +129,63 @@ WatchReport run_watch(device::HeadClient& head, const HeadGeometry& geometry, co
   const auto commander = vision::commander_for(head, flange);
 
   // The recording goes to a file beside the asked one and is renamed into place only
-  // when the run has ended well. It keeps the .avi ending: OpenCV's own MJPEG writer
-  // chooses its container by the file's name.
-  const fs::path partial = o.record_path.empty() ? fs::path() : fs::path(o.record_path + ".partial.avi");
+  // when the run has ended well; however else it ends, the guard removes it (the writer,
+  // declared after it, has let go of the file by then). It keeps the .avi ending: OpenCV's
+  // own MJPEG writer chooses its container by the file's name.
+  if (!o.frames_dir.empty()) fs::create_directories(o.frames_dir);
+  struct PartialFile {
+    fs::path path;
+    ~PartialFile() {
+      std::error_code ignored;
+      if (!path.empty()) fs::remove(path, ignored);
+    }
+  } partial;
   cv::VideoWriter video;
   if (!o.record_path.empty()) {
     const fs::path folder = fs::path(o.record_path).parent_path();
     if (!folder.empty()) fs::create_directories(folder);
+    partial.path = o.record_path + ".partial.avi";
     const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-    video.open(partial.string(), cv::CAP_OPENCV_MJPEG, fourcc, o.frame_hz, cv::Size(2 * o.size_px, o.size_px));
-    if (!video.isOpened()) throw InvalidArgument("cannot write the recording '" + partial.string() + "'");
+    video.open(partial.path.string(), cv::CAP_OPENCV_MJPEG, fourcc, o.frame_hz, cv::Size(2 * o.size_px, o.size_px));
+    if (!video.isOpened()) throw InvalidArgument("cannot write the recording '" + partial.path.string() + "'");
   }
-  if (!o.frames_dir.empty()) fs::create_directories(o.frames_dir);
-  int frame = 0;
+  // The PNGs: the first frames delivered at or after these (a frame the loop was too slow
+  // for is dropped, and the next one stands in), named by the frame's own number.
+  const std::array<uint64_t, 3> png_frames{15, 45, 75};
+  std::size_t next_png = 0;
   vision::GazeLoopOptions loop;
   loop.duration_s = o.seconds;
   loop.on_frame = [&](const vision::StereoFrame& pair, const vision::RetinalSample& sample) {
-    const bool keep_png = !o.frames_dir.empty() && (frame == 15 || frame == 45 || frame == 75);
-    if (video.isOpened() || keep_png) {
-      const cv::Mat picture = annotated(pair, sample, camera);
-      if (video.isOpened()) {
-        video.write(picture);
-        ++report.recorded_frames;
-      }
-      if (keep_png) {
-        const std::string file = (fs::path(o.frames_dir) / ("watch_frame_" + std::to_string(frame) + ".png")).string();
-        if (!cv::imwrite(file, picture)) throw InvalidArgument("cannot write '" + file + "'");
-        report.frame_files.push_back(file);
-      }
+    const bool keep_png = !o.frames_dir.empty() && next_png < png_frames.size() &&
+                          pair.left.sequence >= png_frames[next_png];
+    if (!video.isOpened() && !keep_png) return;
+    const cv::Mat picture = annotated(pair, sample, camera);
+    if (video.isOpened()) {
+      video.write(picture);
+      ++report.recorded_frames;
     }
-    ++frame;
+    if (keep_png) {
+      ++next_png;
+      const std::string name = "watch_frame_" + std::to_string(pair.left.sequence) + ".png";
+      const std::string file = (fs::path(o.frames_dir) / name).string();
+      if (!cv::imwrite(file, picture)) throw InvalidArgument("cannot write '" + file + "'");
+      report.frame_files.push_back(file);
+    }
   };
-  try {
-    const vision::GazeLoopRun run = vision::run_gaze_loop(cameras, *commander, controller, loop);
-    report.figures = run.figures;
-    report.vergence = vision::vergence_of(
-        run.samples, geometry, camera, camera,
-        [&](double sample_us) { return cameras.ball_at(0, sample_us + run.start_host_us); }, loop.settle_s);
-    if (o.jump_deg != 0) {
-      report.saccade = vision::saccade_latency_of(
-          run.samples, cameras.start_host_us() + 1e6 * o.seconds / 2 - run.start_host_us, camera, camera);
-    }
-  } catch (...) {
-    if (video.isOpened()) video.release();
-    std::error_code ignored;
-    if (!partial.empty()) fs::remove(partial, ignored);
-    throw;
+  const vision::GazeLoopRun run = vision::run_gaze_loop(cameras, *commander, controller, loop);
+  report.figures = run.figures;
+  report.vergence = vision::vergence_of(
+      run.samples, geometry, camera, camera,
+      [&](double sample_us) { return cameras.ball_at(0, sample_us + run.start_host_us); }, loop.settle_s);
+  if (o.jump_deg != 0) {
+    report.saccade = vision::saccade_latency_of(
+        run.samples, cameras.start_host_us() + 1e6 * o.seconds / 2 - run.start_host_us, camera, camera);
   }
   report.dropped = cameras.dropped();
   if (video.isOpened()) {
     video.release();
-    fs::rename(partial, o.record_path);
+    fs::rename(partial.path, o.record_path);
+    partial.path.clear();  // in place: nothing left to remove
   }
   return report;
 }

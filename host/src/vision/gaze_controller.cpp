@@ -55,7 +55,8 @@ GazeController::GazeController(const HeadGeometry& geometry, const Intrinsics& l
 }
 
 std::optional<Point<Lab>> GazeController::locate(const TargetSighting& s, const HeadAngles& head,
-                                                 const Pose<Lab, Flange>& flange, bool& stereo) {
+                                                 const Pose<Lab, Flange>& flange, bool& stereo,
+                                                 double& stereo_range_mm) const {
   stereo = false;
   const auto left_eye = flange * cam_pos<Eye::left>(geometry_, head);
   const auto right_eye = flange * cam_pos<Eye::right>(geometry_, head);
@@ -69,7 +70,7 @@ std::optional<Point<Lab>> GazeController::locate(const TargetSighting& s, const 
     // In front of both eyes and not absurdly far (nearly parallel rays): a stereo point.
     if (p.ok() && (left_eye.inverse() * lab).z() > 0 && (right_eye.inverse() * lab).z() > 0 && range_mm < 50000) {
       stereo = true;
-      depth_mm_ = range_mm;
+      stereo_range_mm = range_mm;
       return lab;
     }
   }
@@ -96,9 +97,10 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
   const Pose<Lab, Flange>& flange = predict ? sighting.flange_at_exposure : flange_now;
   const double measured_us = predict ? sighting.exposure_host_us : now_host_us;
   bool stereo = false;
+  double stereo_range_mm = 0;
   std::optional<Point<Lab>> seen;
   try {
-    seen = locate(sighting, head, flange, stereo);
+    seen = locate(sighting, head, flange, stereo, stereo_range_mm);
   } catch (const Error&) {
     seen.reset();  // a ray the lens model cannot give: as unseen
   }
@@ -108,13 +110,17 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
   // target has plainly moved (several in a row).
   const double dt_s = (measured_us - estimate_us_) / 1e6;
   bool left_out = false;
+  // A frame exposed no later than one already taken (repeated, or out of order) is nothing
+  // new: not a second outlier that agrees with the first, nor a reason to saccade.
+  const bool repeated = tracking_ && !(sighting.exposure_host_us > last_exposure_us_ + 100);
+  last_exposure_us_ = std::max(last_exposure_us_, sighting.exposure_host_us);
   if (!tracking_ || dt_s > 1.0) {  // first sight, or lost for long: start again from it
     position_mm_ = seen->vector();
     velocity_mm_s_.setZero();
     estimate_us_ = measured_us;
     outliers_in_a_row_ = 0;
-  } else if (!(dt_s > 1e-4)) {
-    // No later than the estimate (a frame repeated, or out of order): nothing new.
+  } else if (repeated || !(dt_s > 1e-4)) {
+    left_out = true;  // nothing new: the frame it repeats had its say
   } else {
     const Eigen::Vector3d predicted = position_mm_ + velocity_mm_s_ * dt_s;
     const Eigen::Vector3d residual = seen->vector() - predicted;
@@ -141,6 +147,7 @@ std::optional<GazeCommand> GazeController::on_sighting(const TargetSighting& sig
     }
   }
   tracking_ = true;
+  if (stereo && !left_out) depth_mm_ = stereo_range_mm;  // an outlier's depth steers nothing either
 
   GazeCommand command;
   command.at_host_us = now_host_us + 1e6 * options_.lead_s;

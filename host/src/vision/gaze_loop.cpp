@@ -167,10 +167,10 @@ GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeContro
       sighting.left_px = sample.left_px;
       sighting.right_px = sample.right_px;
       const double now = head.now_us();
-      sample.handled_host_us = now;
       if (const auto command = controller.on_sighting(sighting, now, *head_now, head.flange_now(),
                                                       head.flange_twist_now())) {
         sample.commanded = true;
+        sample.handled_host_us = now;
         sample.kind = command->kind;
         sample.depth_mm = command->depth_mm;
         if (command->kind == GazeCommand::Kind::saccade) head.saccade(command->angles);
@@ -185,7 +185,7 @@ GazeLoopRun run_gaze_loop(CameraSource& cameras, HeadCommander& head, GazeContro
   // Stamps relative to the run's start, for figures_of's settle time.
   for (RetinalSample& s : run.samples) {
     s.exposure_host_us -= start_us;
-    if (s.handled_host_us != 0) s.handled_host_us -= start_us;
+    s.handled_host_us -= start_us;  // NaN stays NaN
   }
   run.figures = figures_of(run.samples, cameras.intrinsics(Eye::left), cameras.intrinsics(Eye::right),
                            options.settle_s);

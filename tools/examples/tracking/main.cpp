@@ -15,7 +15,7 @@
 // Prints the retinal error; on the simulated cameras it exits 0 only when the error after
 // the first second stays under 10 px RMS and the ball is never lost (CI runs it so). The
 // controller's tracker assumes a constant velocity, and lags the swinging ball by a few
-// px where it turns (about 6 px RMS at 512 x 512 on headkit-sim).
+// px where it turns.
 #include <headkit/device/head_client.hpp>
 #include <headkit/headkit.hpp>
 #include <headkit/vision/blob_detector.hpp>
@@ -96,16 +96,24 @@ int main(int argc, char** argv) {
     if (!head->homed()) head->home();
 
     // The cameras: the head's state at each exposure comes from its telemetry.
-    const Intrinsics camera;  // the report's; a real camera's own calibration goes here
+    const bool simulated = args.left_camera.empty();
+    // The report's camera; a real camera's own calibration goes here. Simulated, at half
+    // the size with the same field of view: a quarter of the rendering.
+    Intrinsics camera;
+    const int simulated_px = 256;
+    if (simulated) {
+      camera.focal_px *= simulated_px / 512.0;
+      camera.centre_x_px = camera.centre_y_px = (simulated_px - 1) / 2.0;
+    }
     const vision::FlangeAt flange_at = vision::fixed_flange(flange);
     const vision::HostClock clock = vision::HostClock::of(head->session());
     std::unique_ptr<vision::CameraSource> cameras;
-    const bool simulated = args.left_camera.empty();
     if (simulated) {
       const vision::Scene scene = ball_swinging_ahead(geometry, flange);
       head->move_to(device::degrees_of(fixate(geometry, flange.inverse() * scene.balls[0].centre_at(0))));
       head->wait_settled(0.02);
-      vision::SimulatedCameraOptions o;  // 30 Hz, 512 x 512
+      vision::SimulatedCameraOptions o;  // 30 Hz
+      o.width_px = o.height_px = simulated_px;
       o.transport_delay_s = 0.050 - o.exposure_s / 2;
       cameras = std::make_unique<vision::SimulatedCameras>(scene, geometry, camera, camera,
                                                            vision::head_angles_from(head->head_track()), flange_at, o,

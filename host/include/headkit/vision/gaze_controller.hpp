@@ -110,8 +110,10 @@ class GazeController {
   const GazeControllerOptions& options() const { return options_; }
 
  private:
+  // The sighting in LAB; `stereo` and its range from the left eye when both eyes placed it
+  // (kept as the one-eye depth only once the tracker accepts the sighting).
   std::optional<Point<Lab>> locate(const TargetSighting& s, const HeadAngles& head, const Pose<Lab, Flange>& flange,
-                                   bool& stereo);
+                                   bool& stereo, double& stereo_range_mm) const;
 
   HeadGeometry geometry_;
   Intrinsics left_, right_;
@@ -121,8 +123,9 @@ class GazeController {
   Eigen::Vector3d last_outlier_mm_ = Eigen::Vector3d::Zero();
   double suppress_saccades_until_us_ = -1e300;
   Eigen::Vector3d position_mm_ = Eigen::Vector3d::Zero(), velocity_mm_s_ = Eigen::Vector3d::Zero();
-  double estimate_us_ = 0;  // the instant position_mm_ is for
-  double depth_mm_;         // the last stereo depth along the eye's ray
+  double estimate_us_ = 0;            // the instant position_mm_ is for
+  double last_exposure_us_ = -1e300;  // the latest sighting's exposure: a repeat is nothing new
+  double depth_mm_;                   // the last stereo depth along the eye's ray
 };
 
 }  // namespace headkit::vision

@@ -8,6 +8,7 @@
 // next() paces it).
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -60,7 +61,7 @@ struct GazeLoopOptions {
 
 struct RetinalSample {
   double exposure_host_us = 0;
-  double handled_host_us = 0;              // when the loop had the pair and gave its command
+  double handled_host_us = std::nan("");   // when the loop had the pair and gave its command (NaN: it gave none)
   std::optional<Pixel> left_px, right_px;  // the target's image, where detected
   bool commanded = false;                  // a command followed this pair
   GazeCommand::Kind kind = GazeCommand::Kind::pursuit;
@@ -115,8 +116,9 @@ VergenceFigures vergence_of(const std::vector<RetinalSample>& samples, const Hea
 // A saccade's latency in a recorded run, for a target that appeared somewhere new at
 // `appeared_us` (the samples' time base): from the exposure of the first frame exposed at
 // or after it (the frame that shows it), until the first saccade was commanded (handled),
-// and until the first frame exposed with both eyes' images of the target within `on_px`
-// of their centres. NaN where it did not happen (no frame showed it, no saccade, never on).
+// and until the first frame after that saccade exposed with both eyes' images of the
+// target within `on_px` of their centres. NaN where it did not happen (no frame showed
+// it, no saccade; on target is NaN too when pursuit alone brought the eyes there).
 struct SaccadeLatency {
   double commanded_ms = 0;
   double on_target_ms = 0;

@@ -68,9 +68,11 @@ FlangeAt fixed_flange(const Pose<Lab, Flange>& flange);
 // pose before then.
 FlangeAt swaying_flange(const device::SwayMotion& sway, double start_host_us);
 // FLANGE's twist at an instant (origin velocity and angular velocity, in LAB), by the
-// difference over the `span_s` before it: any FlangeAt has one, an arm's track as well as a
-// motion known in closed form. Over 5 ms a 1 Hz sway's rates come out within 0.1%.
-FlangeTwist flange_twist_of(const FlangeAt& flange, double host_us, double span_s = 0.005);
+// difference over the `span_s` before it: any FlangeAt has one, an arm's track (which
+// knows nothing of the future) as well as a motion known in closed form. A backward
+// difference is the rate span_s / 2 ago: for a sway at f Hz the error is up to
+// pi f span_s of its peak rate, 0.6 % at 1 Hz over the default 2 ms.
+FlangeTwist flange_twist_of(const FlangeAt& flange, double host_us, double span_s = 0.002);
 
 class SimulatedCameras : public CameraSource {
  public:
